@@ -1,7 +1,7 @@
 #include "WallDeposition.H"
 #include "wallPolyPatch.H"
-#include "resuspensionCoeffs.H"
-#include "WallResuspension.H"
+#include "checkedDictionary.H"
+#include "releasedParcelMarker.H"
 
 template<class CloudType>
 const Foam::Enum<typename Foam::WallDeposition<CloudType>::actionType>
@@ -24,10 +24,13 @@ Foam::WallDeposition<CloudType>::WallDeposition
     action_(owner.mesh().boundaryMesh().size(), actionType::none),
     e_(action_.size(), scalar(1)),
     mu_(action_.size(), scalar(0)),
-    redeposit_(this->coeffDict().template getOrDefault<bool>("redeposit", true)),
+    redeposit_(true),
     nDeposited_(action_.size(), Zero)
 {
     const dictionary& cd = this->coeffDict();
+    const resuspension::checkedDictionary checked(cd, {"patches", "U"});
+    redeposit_ = checked.switchOrDefault("redeposit", true);
+    checked.checkUnknown();
     const polyBoundaryMesh& bm = owner.mesh().boundaryMesh();
     if (!cd.isDict("patches"))
     {
@@ -54,6 +57,7 @@ Foam::WallDeposition<CloudType>::WallDeposition
                 << " { type deposit|rebound|escape; }" << exit(FatalIOError);
         }
         const dictionary& d = ent.dict();
+        const resuspension::checkedDictionary pdc(d, {"type"});
         const word type(d.get<word>("type"));
         if (!actionTypeNames.found(type))
         {
@@ -72,9 +76,10 @@ Foam::WallDeposition<CloudType>::WallDeposition
         }
         if (action_[patchi] == actionType::rebound)
         {
-            e_[patchi] = resuspension::readScalarInRange(d, "e", 0, true, 1, "[-]");
-            mu_[patchi] = resuspension::readScalarInRange(d, "mu", 0, true, 1, "[-]");
+            e_[patchi] = pdc.scalarInRange("e", 0, true, 1, true, "[-]");
+            mu_[patchi] = pdc.scalarInRange("mu", 0, true, 1, true, "[-]");
         }
+        pdc.checkUnknown();
     }
 
     // Every patch a parcel can hit must say what happens there (constraint
@@ -134,7 +139,7 @@ bool Foam::WallDeposition<CloudType>::correct
     if
     (
         act == actionType::deposit && !redeposit_
-     && p.typeId() == WallResuspension<CloudType>::releasedTypeId
+     && p.typeId() == resuspension::releasedTypeId
     )
     {
         act = actionType::rebound;

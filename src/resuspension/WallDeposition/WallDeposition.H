@@ -13,7 +13,7 @@ Description
     listed; constraint patches (processor, cyclic, empty, symmetry, wedge)
     keep OpenFOAM's own handling and must not be listed.
     Parcels re-entrained by wallResuspension carry a marker typeId
-    (WallResuspension::releasedTypeId); with
+    (resuspension::releasedTypeId, releasedParcelMarker.H); with
     'redeposit false' they rebound elastically from deposit patches instead
     of depositing again.
 
@@ -89,6 +89,20 @@ public:
     );
 
     virtual void info(Ostream& os);
+
+    //- Whether parcels hitting mesh patch patchi deposit there
+    bool deposits(const label patchi) const
+    {
+        return action_[patchi] == actionType::deposit;
+    }
+
+    //- Name of the action on mesh patch patchi
+    const word& actionName(const label patchi) const
+    {
+        static const word none("none");
+        return action_[patchi] == actionType::none
+            ? none : actionTypeNames[action_[patchi]];
+    }
 };
 
 } // End namespace Foam

@@ -1,12 +1,15 @@
 #include "WallResuspension.H"
+#include "WallDeposition.H"
 #include "wallPolyPatch.H"
 #include "turbulenceModel.H"
 #include "meshTools.H"
 #include "Pstream.H"
+#include "IOField.H"
 #include "calculatedFvPatchFields.H"
 #include <chrono>
 #include <algorithm>
 #include <vector>
+#include <numeric>
 
 using namespace Foam::resuspension;
 
@@ -20,49 +23,144 @@ Foam::WallResuspension<CloudType>::releaseModeTypeNames
     { releaseModeType::reentrain, "reentrain" },
 });
 
+template<class CloudType>
+const Foam::word Foam::WallResuspension<CloudType>::hazardFieldName
+(
+    "resuspensionHazard"
+);
 
-// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+namespace
+{
+    //- Random streams (seed, stream, origProc, origId, timeIndex)
+    enum stream : uint64_t
+    {
+        adhesionStream = 1,     // log-normal adhesion, once per identity
+        aeroStream = 2,         // quenched aerodynamic factor, once
+        mechanismStream = 4,    // which mechanism fired ('all'), at release
+        budgetStream = 5,       // hazard budget E = -ln xi, once
+        monolayerFace = 10,     // monolayer positions (seed, n)
+        monolayerTriangle = 11,
+        monolayerR1 = 12,
+        monolayerR2 = 13
+    };
+
+    double seconds(std::chrono::steady_clock::time_point t0)
+    {
+        return std::chrono::duration<double>
+        (
+            std::chrono::steady_clock::now() - t0
+        ).count();
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * Set-up  * * * * * * * * * * * * * * * * //
 
 template<class CloudType>
-void Foam::WallResuspension<CloudType>::readMonolayer(const dictionary& dict)
+void Foam::WallResuspension<CloudType>::readControls
+(
+    const checkedDictionary& cd
+)
 {
-    monolayer_ = dict.found("monolayer");
-    if (!monolayer_) return;
-
-    const dictionary& md = dict.subDict("monolayer");
     const polyBoundaryMesh& bm = this->owner().mesh().boundaryMesh();
 
-    const word patchName(md.get<word>("patch"));
+    if (!cd.found("patches"))
+    {
+        FatalIOErrorInFunction(cd.dict())
+            << "Missing keyword 'patches': expected a list of wall patches"
+            << " from " << bm.names() << exit(FatalIOError);
+    }
+    const wordList names(cd.dict().get<wordList>("patches"));
+    if (names.empty())
+    {
+        FatalIOErrorInFunction(cd.dict())
+            << "Keyword 'patches' is empty: expected at least one wall patch"
+            << exit(FatalIOError);
+    }
+    patchIDs_.setSize(names.size());
+    forAll(names, i)
+    {
+        const label patchi = bm.findPatchID(names[i]);
+        if (patchi < 0)
+        {
+            FatalIOErrorInFunction(cd.dict())
+                << "Keyword 'patches': unknown patch " << names[i]
+                << ": expected wall patches from " << bm.names()
+                << exit(FatalIOError);
+        }
+        if (!isA<wallPolyPatch>(bm[patchi]))
+        {
+            FatalIOErrorInFunction(cd.dict())
+                << "Keyword 'patches': patch " << names[i] << " is of type "
+                << bm[patchi].type() << ", expected a wall patch"
+                << exit(FatalIOError);
+        }
+        if (SubList<label>(patchIDs_, i).found(patchi))
+        {
+            FatalIOErrorInFunction(cd.dict())
+                << "Keyword 'patches': patch " << names[i] << " is listed"
+                << " twice: expected each deposit patch once"
+                << exit(FatalIOError);
+        }
+        patchIDs_[i] = patchi;
+    }
+
+    releaseMode_ = cd.enumerationOrDefault
+    (
+        releaseModeTypeNames, "releaseMode", releaseModeType::remove
+    );
+    maxReleaseProbability_ = cd.scalarInRangeOrDefault
+    (
+        "maxReleaseProbability", 0.2, 0, false, 1, false, "[-]"
+    );
+    maxHazardStep_ = -std::log1p(-maxReleaseProbability_);
+    faceHistoryInterval_ = cd.scalarInRangeOrDefault
+    (
+        "faceHistoryInterval", 0, 0, true, unbounded, true, "[s]"
+    );
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::readMonolayer
+(
+    const checkedDictionary& cd
+)
+{
+    monolayer_ = cd.found("monolayer");
+    if (!monolayer_) return;
+
+    const checkedDictionary md(cd.dict().subDict("monolayer"));
+    const polyBoundaryMesh& bm = this->owner().mesh().boundaryMesh();
+
+    md.allow("patch");
+    const word patchName(md.dict().get<word>("patch"));
     monolayerPatch_ = bm.findPatchID(patchName);
     if (monolayerPatch_ < 0 || !patchIDs_.found(monolayerPatch_))
     {
-        FatalIOErrorInFunction(md)
+        FatalIOErrorInFunction(md.dict())
             << "Keyword 'patch' = " << patchName << ": expected one of the"
             << " deposit patches listed in 'patches'" << exit(FatalIOError);
     }
-    const scalar n = readScalarInRange(md, "nParcels", 0, false, labelMax, "[-]");
-    if (n != std::floor(n))
-    {
-        FatalIOErrorInFunction(md)
-            << "Keyword 'nParcels' = " << n << ": expected a whole number > 0"
-            << exit(FatalIOError);
-    }
-    monolayerN_ = label(n);
-    monolayerDiameter_ = readScalarInRange(md, "diameter", 0, false, GREAT, "[m]");
-    monolayerNParticle_ = readScalarInRange(md, "nParticle", 0, false, GREAT, "[-]");
+    monolayerN_ = md.wholeNumber("nParcels", 1, labelMax, "[-]");
+    monolayerDiameter_ =
+        md.scalarInRange("diameter", 0, false, unbounded, true, "[m]");
+    monolayerNParticle_ =
+        md.scalarInRange("nParticle", 0, false, unbounded, true, "[-]");
     monolayerHasBox_ = md.found("box");
     if (monolayerHasBox_)
     {
-        const List<point> corners(md.get<List<point>>("box"));
+        const List<point> corners(md.dict().get<List<point>>("box"));
         if (corners.size() != 2 || cmptMin(corners[1] - corners[0]) <= 0)
         {
-            FatalIOErrorInFunction(md)
+            FatalIOErrorInFunction(md.dict())
                 << "Keyword 'box' must be ((xmin ymin zmin) (xmax ymax zmax))"
                 << " with max > min in every component [m]"
                 << exit(FatalIOError);
         }
         monolayerBox_ = boundBox(corners[0], corners[1]);
     }
+    md.checkUnknown();
 }
 
 
@@ -71,26 +169,145 @@ void Foam::WallResuspension<CloudType>::buildGeometry()
 {
     const fvMesh& mesh = this->owner().mesh();
     const polyBoundaryMesh& bm = mesh.boundaryMesh();
+    const label nSlots = patchIDs_.size();
+
+    faceStart_.setSize(nSlots + 1);
+    faceStart_[0] = 0;
+    forAll(patchIDs_, slot)
+    {
+        faceStart_[slot + 1] = faceStart_[slot] + bm[patchIDs_[slot]].size();
+    }
+    const label nFaces = faceStart_[nSlots];
+    inRegion_.setSize(nFaces, true);
+    faceArea_.setSize(nFaces);
+    faceCentre_.setSize(nFaces);
+    faceNormal_.setSize(nFaces);
+    faceCell_.setSize(nFaces);
+    meshFace_.setSize(nFaces);
+    faceCount_.setSize(nFaces, Zero);
+    faceMass_.setSize(nFaces, Zero);
+    for (scalarField* f : {&uTau_, &dragScale_, &liftScale_, &hazardRate_})
+    {
+        f->setSize(nFaces, Zero);
+    }
 
     List<DynamicList<label>> cf(mesh.nCells());
-    inRegion_.setSize(patchIDs_.size());
     forAll(patchIDs_, slot)
     {
         const polyPatch& pp = bm[patchIDs_[slot]];
-        inRegion_[slot].setSize(pp.size(), true);
         forAll(pp, i)
         {
-            cf[pp.faceCells()[i]].append(pp.start() + i);
+            const label f = faceStart_[slot] + i;
+            faceArea_[f] = mag(pp.faceAreas()[i]);
+            faceCentre_[f] = pp.faceCentres()[i];
+            faceNormal_[f] = pp.faceNormals()[i];
+            faceCell_[f] = pp.faceCells()[i];
+            meshFace_[f] = pp.start() + i;
+            cf[faceCell_[f]].append(f);
             if (monolayer_ && monolayerHasBox_ && pp.index() == monolayerPatch_)
             {
-                inRegion_[slot][i] = monolayerBox_.contains(pp.faceCentres()[i]);
+                inRegion_[f] = monolayerBox_.contains(pp.faceCentres()[i]);
             }
         }
     }
-    cellWallFaces_.setSize(mesh.nCells());
+    cellDepositFaces_.setSize(mesh.nCells());
     forAll(cf, celli)
     {
-        cellWallFaces_[celli].transfer(cf[celli]);
+        cellDepositFaces_[celli].transfer(cf[celli]);
+    }
+}
+
+
+template<class CloudType>
+Foam::label Foam::WallResuspension<CloudType>::slotOf(const label f) const
+{
+    return label
+    (
+        std::upper_bound(faceStart_.begin(), faceStart_.end(), f)
+      - faceStart_.begin()
+    ) - 1;
+}
+
+
+template<class CloudType>
+Foam::fileName
+Foam::WallResuspension<CloudType>::outputPropertiesPath() const
+{
+    return this->owner().outputProperties().objectPath();
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::checkSetUp() const
+{
+    const CloudType& cloud = this->owner();
+    const fvMesh& mesh = cloud.mesh();
+    const polyBoundaryMesh& bm = mesh.boundaryMesh();
+
+    // The deposit patches must be where wallDeposition deposits
+    const auto* wd =
+        dynamic_cast<const WallDeposition<CloudType>*>(&cloud.patchInteraction());
+    for (const label patchi : patchIDs_)
+    {
+        if (wd && !wd->deposits(patchi))
+        {
+            FatalIOErrorInFunction(this->coeffDict())
+                << "Keyword 'patches': patch " << bm[patchi].name()
+                << " is marked '" << wd->actionName(patchi) << "' by the"
+                << " wallDeposition patch interaction model: expected"
+                << " { type deposit; } there (parcels could not stay on it)"
+                << exit(FatalIOError);
+        }
+    }
+    if (!wd)
+    {
+        WarningInFunction
+            << this->modelName() << ": the patch interaction model is "
+            << cloud.patchInteraction().type() << ", not wallDeposition:"
+            << " parcels hitting the deposit patches may not deposit" << endl;
+    }
+
+    // The monolayer's parcels must fit: not larger than the gap (error), nor
+    // than the first cell (warning: the parcel's forces come from its face)
+    if (!monolayer_) return;
+    scalar minCell = GREAT;
+    vector normal(Zero);
+    for (label f = 0; f < faceCentre_.size(); ++f)
+    {
+        if (!inRegion_[f] || meshFace_[f] < bm[monolayerPatch_].start()
+         || meshFace_[f] >= bm[monolayerPatch_].start() + bm[monolayerPatch_].size())
+        {
+            continue;
+        }
+        minCell = min
+        (
+            minCell,
+            2*mag((faceCentre_[f] - mesh.C()[faceCell_[f]]) & faceNormal_[f])
+        );
+        normal = faceNormal_[f];
+    }
+    reduce(minCell, minOp<scalar>());
+    reduce(normal, maxMagSqrOp<vector>());
+    const boundBox& bb = mesh.bounds();
+    const vector span(bb.span());
+    const scalar gap =
+        mag(normal.x())*span.x() + mag(normal.y())*span.y()
+      + mag(normal.z())*span.z();
+    if (monolayerDiameter_ >= gap)
+    {
+        FatalIOErrorInFunction(this->coeffDict().subDict("monolayer"))
+            << "Keyword 'diameter' [m] = " << monolayerDiameter_
+            << " is out of range: expected a value below the gap across"
+            << " the domain normal to patch " << bm[monolayerPatch_].name()
+            << " (" << gap << " m)" << exit(FatalIOError);
+    }
+    if (minCell < GREAT && monolayerDiameter_ > minCell)
+    {
+        WarningInFunction
+            << this->modelName() << ": monolayer diameter "
+            << monolayerDiameter_ << " m exceeds the first cell height "
+            << minCell << " m on patch " << bm[monolayerPatch_].name()
+            << ": the parcels feel the wall cell's shear only" << endl;
     }
 }
 
@@ -116,7 +333,7 @@ void Foam::WallResuspension<CloudType>::createMonolayer()
         DynamicList<label> l;
         forAll(pp, i)
         {
-            if (!inRegion_[slot][i]) continue;
+            if (!inRegion_[faceStart_[slot] + i]) continue;
             c.append(pp.faceCentres()[i]);
             pts.append(pp[i].points(mesh.points()));
             l.append(i);
@@ -171,7 +388,7 @@ void Foam::WallResuspension<CloudType>::createMonolayer()
     label nMine = 0;
     for (label n = 0; n < monolayerN_; ++n)
     {
-        const scalar a = uniform01(hashKey(seed, 10, n, 0, 0))*total;
+        const scalar a = uniform01(hashKey(seed, monolayerFace, n, 0, 0))*total;
         size_t j = std::upper_bound(cumArea.begin(), cumArea.end(), a)
             - cumArea.begin();
         j = std::min(j, faces.size() - 1);
@@ -182,11 +399,11 @@ void Foam::WallResuspension<CloudType>::createMonolayer()
         // pick a fan triangle by area, then a uniform point in it
         scalarField triA(f.size());
         forAll(f, t) triA[t] = 0.5*mag((f[t] - c) ^ (f[f.fcIndex(t)] - c));
-        scalar at = uniform01(hashKey(seed, 11, n, 0, 0))*sum(triA);
+        scalar at = uniform01(hashKey(seed, monolayerTriangle, n, 0, 0))*sum(triA);
         label t = 0;
         while (t < f.size() - 1 && at > triA[t]) { at -= triA[t]; ++t; }
-        const scalar r1 = std::sqrt(uniform01(hashKey(seed, 12, n, 0, 0)));
-        const scalar r2 = uniform01(hashKey(seed, 13, n, 0, 0));
+        const scalar r1 = std::sqrt(uniform01(hashKey(seed, monolayerR1, n, 0, 0)));
+        const scalar r2 = uniform01(hashKey(seed, monolayerR2, n, 0, 0));
         const label facei = local[myProc][faces[j].k];
         const label celli = pp.faceCells()[facei];
         const vector& nf = pp.faceNormals()[facei];
@@ -219,10 +436,242 @@ void Foam::WallResuspension<CloudType>::createMonolayer()
 
 
 template<class CloudType>
-void Foam::WallResuspension<CloudType>::updateFrictionVelocity()
+void Foam::WallResuspension<CloudType>::loadDeposit()
 {
-    const fvMesh& mesh = this->owner().mesh();
-    const volVectorField& U = this->owner().U();
+    CloudType& cloud = this->owner();
+    const fvMesh& mesh = cloud.mesh();
+    const polyBoundaryMesh& bm = mesh.boundaryMesh();
+    
+    // The state the output properties expect
+    bool haveState = monolayerCreated_;
+    label expected = 0;
+    forAll(patchIDs_, slot)
+    {
+        label n = -1;
+        this->getModelProperty("remaining_" + bm[patchIDs_[slot]].name(), n);
+        if (n >= 0)
+        {
+            haveState = true;
+            expected += n;
+        }
+        haveState = haveState
+         || released_[slot][0] + released_[slot][1] + released_[slot][2] > 0;
+    }
+
+    // The hazard of the parcels read (at the start time), aligned with them
+    IOobject io
+    (
+        hazardFieldName, startTimeName_, cloud,
+        IOobject::READ_IF_PRESENT, IOobject::NO_WRITE, false
+    );
+    const bool haveHazard = io.typeHeaderOk<IOField<scalar>>(true);
+    scalarField hazard;
+    if (haveHazard)
+    {
+        hazard = IOField<scalar>(io);
+        if (hazard.size() != cloud.size())
+        {
+            FatalErrorInFunction
+                << this->modelName() << ": " << io.objectPath() << " holds "
+                << hazard.size() << " values for the " << cloud.size()
+                << " parcels read from " << io.path() << ": the lagrangian"
+                << " files of time " << startTimeName_ << " are truncated or"
+                << " come from different writes" << exit(FatalError);
+        }
+    }
+
+    label i = 0;
+    label found = 0;
+    for (parcelType& p : cloud)
+    {
+        if (!p.active())
+        {
+            const label f = depositFace(p);
+            if (f >= 0)
+            {
+                append(p, f, haveHazard ? hazard[i] : 0);
+                ++found;
+            }
+        }
+        ++i;
+    }
+    const bool missingHazard = found > 0 && !haveHazard;
+    label nFound = found;
+    reduce(nFound, sumOp<label>());
+    const bool anyMissingHazard = returnReduce(missingHazard, orOp<bool>());
+
+    const fileName lagrangianDir(io.path());
+    if (haveState && nFound != expected)
+    {
+        FatalErrorInFunction
+            << this->modelName() << ": restart at time " << startTimeName_
+            << " reads " << nFound << " deposited parcels from "
+            << lagrangianDir << " but " << outputPropertiesPath()
+            << " expects " << expected << ": the lagrangian files are"
+            << " missing or truncated. Restart from an intact write time"
+            << exit(FatalError);
+    }
+    if (haveState && anyMissingHazard)
+    {
+        FatalErrorInFunction
+            << this->modelName() << ": restart at time " << startTimeName_
+            << ": " << io.objectPath() << " is missing (the hazard spent by"
+            << " each deposited parcel). Restart from an intact write time"
+            << exit(FatalError);
+    }
+    if (!haveState && nFound > 0 && monolayer_)
+    {
+        FatalErrorInFunction
+            << this->modelName() << ": time " << startTimeName_ << " holds "
+            << nFound << " deposited parcels in " << lagrangianDir
+            << " but no wallResuspension state in " << outputPropertiesPath()
+            << " (missing or damaged): refusing to lay the monolayer again"
+            << " over them. Restart from an intact write time"
+            << exit(FatalError);
+    }
+    if (nFound)
+    {
+        Info<< "    " << this->modelName() << ": " << nFound
+            << " deposited parcels read at time " << startTimeName_
+            << (haveHazard ? " with their hazard" : "") << endl;
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * Deposit * * * * * * * * * * * * * * * * //
+
+template<class CloudType>
+Foam::label Foam::WallResuspension<CloudType>::depositFace
+(
+    const parcelType& p
+) const
+{
+    const labelList& faces = cellDepositFaces_[p.cell()];
+    if (faces.empty()) return -1;
+    if (faces.size() == 1) return faces[0];
+    const point x(p.position());
+    label best = faces[0];
+    for (const label f : faces)
+    {
+        if (magSqr(faceCentre_[f] - x) < magSqr(faceCentre_[best] - x)) best = f;
+    }
+    return best;
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::append
+(
+    parcelType& p,
+    const label f,
+    const scalar hazard
+)
+{
+    // The parcel's constants, functions of its identity only
+    const uint64_t seed = coeffs_.seed;
+    const label proc = p.origProc(), id = p.origId();
+    const scalar adhesion = adhesionForce
+    (
+        coeffs_.meanAdhesion(), coeffs_.adhesionSpread,
+        standardNormal(seed, adhesionStream, proc, id, 0)
+    );
+    const scalar X =
+        coeffs_.aeroNoise == aeroNoiseType::quenched
+      ? max(scalar(0), 1 + coeffs_.aeroCv*standardNormal(seed, aeroStream, proc, id, 0))
+      : scalar(1);
+    const scalar radius = 0.5*p.d();
+    const particleState ps{radius, p.rho(), coeffs_.contactRadius, adhesion};
+    const scalar Fg = weight(radius, p.rho(), mag(this->owner().g().value()));
+    for (label m = 0; m < nMech_; ++m)
+    {
+        const rateTerms t = mechanismTerms
+        (
+            mech_[m], ps, Fg, coeffs_.lift, coeffs_.frictionCoefficient, X
+        );
+        resisting_.append(t.resisting);
+        dragArm_.append(t.dragArm);
+        liftArm_.append(t.liftArm);
+    }
+    parcel_.append(&p);
+    face_.append(f);
+    budget_.append(-std::log(uniform01(hashKey(seed, budgetStream, proc, id, 0))));
+    hazard_.append(hazard);
+    mass_.append(p.mass()*p.nParticle());
+    faceCount_[f]++;
+    faceMass_[f] += mass_.last();
+}
+
+
+template<class CloudType>
+Foam::label Foam::WallResuspension<CloudType>::collectNewDeposit()
+{
+    CloudType& cloud = this->owner();
+    DynamicList<parcelType*> fresh;
+    label nOrphan = 0;
+    for (parcelType& p : cloud)
+    {
+        if (p.active()) continue;
+        const label f = depositFace(p);
+        if (f < 0)
+        {
+            ++nOrphan;      // inactive but not in a deposit-wall cell
+            continue;
+        }
+        append(p, f, 0);
+        fresh.append(&p);
+    }
+    for (parcelType* p : fresh) cloud.remove(p);
+    return nOrphan;
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::holdDeposit()
+{
+    if (held_) return;
+    CloudType& cloud = this->owner();
+    for (parcelType* p : parcel_) cloud.remove(p);
+    held_ = true;
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::returnDeposit()
+{
+    if (!held_) return;
+    CloudType& cloud = this->owner();
+    for (parcelType* p : parcel_) cloud.addParticle(p);
+    held_ = false;
+}
+
+
+template<class CloudType>
+Foam::labelList Foam::WallResuspension<CloudType>::countDeposit() const
+{
+    labelList n(patchIDs_.size(), Zero);
+    forAll(patchIDs_, slot)
+    {
+        for (label f = faceStart_[slot]; f < faceStart_[slot + 1]; ++f)
+        {
+            n[slot] += faceCount_[f];
+        }
+    }
+    Pstream::listCombineGather(n, plusEqOp<label>());
+    Pstream::listCombineScatter(n);
+    return n;
+}
+
+
+// * * * * * * * * * * * * * * * * * Steps * * * * * * * * * * * * * * * * //
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::updateFaceState()
+{
+    const CloudType& cloud = this->owner();
+    const fvMesh& mesh = cloud.mesh();
+    const volVectorField& U = cloud.U();
+    const volScalarField& rhoC = cloud.rho();
+    const volScalarField& muC = cloud.mu();
 
     const turbulenceModel* turb =
         mesh.findObject<turbulenceModel>(turbulenceModel::propertiesName);
@@ -237,19 +686,16 @@ void Foam::WallResuspension<CloudType>::updateFrictionVelocity()
     {
         const label patchi = patchIDs_[slot];
         const fvPatch& fvp = mesh.boundary()[patchi];
-        scalarField nuEff;
-        if (turb)
-        {
-            nuEff = turb->nuEff(patchi);
-        }
-        else
-        {
-            const volScalarField& mu = this->owner().mu();
-            const volScalarField& rho = this->owner().rho();
-            nuEff =
-                mu.boundaryField()[patchi].patchInternalField()
-               /rho.boundaryField()[patchi].patchInternalField();
-        }
+        const scalarField nuEff
+        (
+            turb
+          ? turb->nuEff(patchi)()
+          : scalarField
+            (
+                muC.boundaryField()[patchi].patchInternalField()
+               /rhoC.boundaryField()[patchi].patchInternalField()
+            )
+        );
         const vectorField n(fvp.nf());
         vectorField dU
         (
@@ -257,509 +703,195 @@ void Foam::WallResuspension<CloudType>::updateFrictionVelocity()
           - U.boundaryField()[patchi]
         );
         dU -= (dU & n)*n;
-        uTau_[slot] = sqrt(nuEff*fvp.deltaCoeffs()*mag(dU));
+        const scalarField& deltaCoeffs = fvp.deltaCoeffs();
+        forAll(fvp, i)
+        {
+            const label f = faceStart_[slot] + i;
+            const label celli = faceCell_[f];
+            const fluidState fluid{rhoC[celli], muC[celli]/rhoC[celli]};
+            const scalar u = std::sqrt(nuEff[i]*deltaCoeffs[i]*mag(dU[i]));
+            uTau_[f] = u;
+            dragScale_[f] = dragPerRadiusSquared(fluid, u);
+            liftScale_[f] = resuspension::liftScale(coeffs_.lift, fluid, u);
+            hazardRate_[f] = coeffs_.k(fluid, u);
+        }
     }
 }
 
 
 template<class CloudType>
-Foam::label Foam::WallResuspension<CloudType>::depositFace
+void Foam::WallResuspension<CloudType>::release
 (
-    const parcelType& p
-) const
+    DynamicList<parcelType*>& releasedParcels,
+    DynamicList<label>& releasedFace,
+    DynamicList<label>& releasedMechanism,
+    label& nBiased,
+    scalar& maxHazardStep
+)
 {
-    const labelList& faces = cellWallFaces_[p.cell()];
-    if (faces.empty()) return -1;
-    if (faces.size() == 1) return faces[0];
-    const vectorField& Cf = this->owner().mesh().faceCentres();
-    const point x(p.position());
-    label best = faces[0];
-    for (const label facei : faces)
+    const scalar dt = this->owner().mesh().time().deltaTValue();
+    const label timeIndex = this->owner().mesh().time().timeIndex();
+    const label n = parcel_.size();
+    DynamicList<label> gone;
+
+    // The hot loop: hazard of every deposited parcel
+    if (nMech_ == 1)
     {
-        if (magSqr(Cf[facei] - x) < magSqr(Cf[best] - x)) best = facei;
+        for (label i = 0; i < n; ++i)
+        {
+            const label f = face_[i];
+            const scalar D = dragArm_[i]*dragScale_[f] + liftArm_[i]*liftScale_[f];
+            const scalar rdt = D > 0 ? dt*hazardRate_[f]*shape_(resisting_[i]/D) : 0;
+            hazard_[i] += rdt;
+            if (rdt > maxHazardStep) maxHazardStep = rdt;
+            nBiased += rdt > maxHazardStep_;
+            if (hazard_[i] >= budget_[i]) gone.append(i);
+        }
     }
-    return best;
-}
-
-
-template<class CloudType>
-void Foam::WallResuspension<CloudType>::writeFields
-(
-    const List<scalarField>& number,
-    const List<scalarField>& mass,
-    const List<scalarField>& rate
-) const
-{
-    const fvMesh& mesh = this->owner().mesh();
-    const word prefix("resuspension");
-    const auto writeOne = [&]
-    (
-        const word& name, const dimensionSet& dims,
-        const List<scalarField>& values
-    )
+    else
     {
-        volScalarField fld
-        (
-            IOobject
+        for (label i = 0; i < n; ++i)
+        {
+            scalar rdt = 0;
+            for (label m = 0; m < nMech_; ++m) rdt += dt*rate(i, m);
+            hazard_[i] += rdt;
+            if (rdt > maxHazardStep) maxHazardStep = rdt;
+            nBiased += rdt > maxHazardStep_;
+            if (hazard_[i] >= budget_[i]) gone.append(i);
+        }
+    }
+    if (gone.empty()) return;
+
+    // The released: which mechanism fired, then out of the arrays
+    const uint64_t seed = coeffs_.seed;
+    for (const label i : gone)
+    {
+        parcelType& p = *parcel_[i];
+        label m = 0;
+        if (nMech_ > 1)
+        {
+            scalar r[3] = {0, 0, 0}, total = 0;
+            for (label k = 0; k < nMech_; ++k) total += (r[k] = rate(i, k));
+            scalar u = uniform01
             (
-                prefix + name, mesh.time().timeName(), mesh,
-                IOobject::NO_READ, IOobject::NO_WRITE, false
-            ),
-            mesh,
-            dimensionedScalar(dims, Zero),
-            calculatedFvPatchScalarField::typeName
-        );
-        forAll(patchIDs_, slot)
-        {
-            fld.boundaryFieldRef()[patchIDs_[slot]] == values[slot];
+                hashKey(seed, mechanismStream, p.origProc(), p.origId(), timeIndex)
+            )*total;
+            while (m < nMech_ - 1 && (u >= r[m] || r[m] <= 0)) { u -= r[m]; ++m; }
         }
-        fld.write();
-    };
-    writeOne("DepositedNumber", dimless/dimArea, number);
-    writeOne("DepositedMass", dimMass/dimArea, mass);
-    writeOne("ReleaseRate", dimless/dimArea/dimTime, rate);
-    writeOne("FrictionVelocity", dimVelocity, uTau_);
-}
-
-
-template<class CloudType>
-const typename Foam::WallResuspension<CloudType>::parcelConstants&
-Foam::WallResuspension<CloudType>::constants(const parcelType& p)
-{
-    const uint64_t key = parcelKey(p);
-    auto iter = constants_.find(key);
-    if (iter != constants_.end()) return iter->second;
-
-    const uint64_t seed = coeffs_.seed;
-    parcelConstants pc;
-    pc.adhesionForce = adhesionForce
-    (
-        coeffs_.meanAdhesion(), coeffs_.adhesionSpread,
-        standardNormal(seed, 1, p.origProc(), p.origId(), 0)
-    );
-    pc.aeroFactor =
-        coeffs_.aeroNoise == aeroNoiseType::quenched
-      ? max
-        (
-            scalar(0),
-            1 + coeffs_.aeroCv*standardNormal(seed, 2, p.origProc(), p.origId(), 0)
-        )
-      : scalar(1);
-    return constants_.emplace(key, pc).first->second;
-}
-
-
-template<class CloudType>
-void Foam::WallResuspension<CloudType>::write()
-{}
-
-
-// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
-
-template<class CloudType>
-Foam::WallResuspension<CloudType>::WallResuspension
-(
-    const dictionary& dict,
-    CloudType& owner,
-    const word& modelName
-)
-:
-    CloudFunctionObject<CloudType>(dict, owner, modelName, typeName),
-    coeffs_(this->coeffDict()),
-    patchIDs_(),
-    releaseMode_(releaseModeType::remove),
-    maxReleaseProbability_(0.2),
-    monolayer_(false),
-    monolayerPatch_(-1),
-    monolayerN_(0),
-    monolayerDiameter_(0),
-    monolayerNParticle_(1),
-    monolayerHasBox_(false),
-    monolayerBox_(),
-    monolayerCreated_(false),
-    cellWallFaces_(),
-    inRegion_(),
-    released_(),
-    releasedMass_(),
-    uTau_(),
-    held_(),
-    constants_(),
-    snapshotValid_(false),
-    releasedSnap_(),
-    releasedMassSnap_(),
-    monolayerCreatedSnap_(false),
-    files_()
-{
-    const dictionary& cd = this->coeffDict();
-    const polyBoundaryMesh& bm = owner.mesh().boundaryMesh();
-
-    if (!cd.found("patches"))
-    {
-        FatalIOErrorInFunction(cd)
-            << "Missing keyword 'patches': expected a list of wall patches"
-            << " from " << bm.names() << exit(FatalIOError);
+        releasedParcels.append(&p);
+        releasedFace.append(face_[i]);
+        releasedMechanism.append(label(mech_[m]));
+        faceCount_[face_[i]]--;
+        faceMass_[face_[i]] =
+            faceCount_[face_[i]] ? faceMass_[face_[i]] - mass_[i] : 0;
     }
-    const wordList names(cd.get<wordList>("patches"));
-    if (names.empty())
+
+    // Compact, keeping the order of the rest
+    label j = gone[0];
+    label g = 0;
+    for (label i = gone[0]; i < n; ++i)
     {
-        FatalIOErrorInFunction(cd)
-            << "Keyword 'patches' is empty: expected at least one wall patch"
-            << exit(FatalIOError);
-    }
-    patchIDs_.setSize(names.size());
-    forAll(names, i)
-    {
-        const label patchi = bm.findPatchID(names[i]);
-        if (patchi < 0)
+        if (g < gone.size() && gone[g] == i) { ++g; continue; }
+        parcel_[j] = parcel_[i];
+        face_[j] = face_[i];
+        budget_[j] = budget_[i];
+        hazard_[j] = hazard_[i];
+        mass_[j] = mass_[i];
+        for (label m = 0; m < nMech_; ++m)
         {
-            FatalIOErrorInFunction(cd)
-                << "Keyword 'patches': unknown patch " << names[i]
-                << ": expected wall patches from " << bm.names()
-                << exit(FatalIOError);
+            resisting_[j*nMech_ + m] = resisting_[i*nMech_ + m];
+            dragArm_[j*nMech_ + m] = dragArm_[i*nMech_ + m];
+            liftArm_[j*nMech_ + m] = liftArm_[i*nMech_ + m];
         }
-        if (!isA<wallPolyPatch>(bm[patchi]))
-        {
-            FatalIOErrorInFunction(cd)
-                << "Keyword 'patches': patch " << names[i] << " is of type "
-                << bm[patchi].type() << ", expected a wall patch"
-                << exit(FatalIOError);
-        }
-        patchIDs_[i] = patchi;
+        ++j;
     }
-
-    const word mode(cd.getOrDefault<word>("releaseMode", "remove"));
-    if (!releaseModeTypeNames.found(mode))
+    for (DynamicList<scalar>* a : {&budget_, &hazard_, &mass_}) a->setSize(j);
+    for (DynamicList<scalar>* a : {&resisting_, &dragArm_, &liftArm_})
     {
-        FatalIOErrorInFunction(cd)
-            << "Keyword 'releaseMode' = " << mode << ": expected one of "
-            << releaseModeTypeNames << exit(FatalIOError);
+        a->setSize(j*nMech_);
     }
-    releaseMode_ = releaseModeTypeNames[mode];
-    if (cd.found("maxReleaseProbability"))
-    {
-        maxReleaseProbability_ =
-            readScalarInRange(cd, "maxReleaseProbability", 0, false, 1, "[-]");
-    }
-
-    readMonolayer(cd);
-    buildGeometry();
-
-    released_.setSize(patchIDs_.size(), FixedList<label, 3>(Zero));
-    releasedMass_.setSize(patchIDs_.size(), Zero);
-    uTau_.setSize(patchIDs_.size());
-    forAll(patchIDs_, slot)
-    {
-        const word& pn = bm[patchIDs_[slot]].name();
-        labelList r(3, Zero);
-        this->getModelProperty("released_" + pn, r);
-        if (r.size() == 3) forAll(r, m) released_[slot][m] = r[m];
-        this->getModelProperty("releasedMass_" + pn, releasedMass_[slot]);
-    }
-    this->getModelProperty("monolayerCreated", monolayerCreated_);
-
-    Info<< "    " << typeName << " " << modelName << ": patches " << names
-        << ", releaseMode " << mode << nl;
-    coeffs_.write(Info);
-    if (monolayerCreated_)
-    {
-        Info<< "    restart: monolayer already created; released so far "
-            << released_ << endl;
-    }
+    parcel_.setSize(j);
+    face_.setSize(j);
 }
 
 
 template<class CloudType>
-Foam::WallResuspension<CloudType>::WallResuspension
-(
-    const WallResuspension<CloudType>& wr
-)
-:
-    CloudFunctionObject<CloudType>(wr),
-    coeffs_(wr.coeffs_),
-    patchIDs_(wr.patchIDs_),
-    releaseMode_(wr.releaseMode_),
-    maxReleaseProbability_(wr.maxReleaseProbability_),
-    monolayer_(wr.monolayer_),
-    monolayerPatch_(wr.monolayerPatch_),
-    monolayerN_(wr.monolayerN_),
-    monolayerDiameter_(wr.monolayerDiameter_),
-    monolayerNParticle_(wr.monolayerNParticle_),
-    monolayerHasBox_(wr.monolayerHasBox_),
-    monolayerBox_(wr.monolayerBox_),
-    monolayerCreated_(wr.monolayerCreated_),
-    cellWallFaces_(wr.cellWallFaces_),
-    inRegion_(wr.inRegion_),
-    released_(wr.released_),
-    releasedMass_(wr.releasedMass_),
-    uTau_(wr.uTau_),
-    held_(),
-    constants_(),
-    snapshotValid_(false),
-    releasedSnap_(),
-    releasedMassSnap_(),
-    monolayerCreatedSnap_(false),
-    files_()
-{}
-
-
-// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
-
-template<class CloudType>
-void Foam::WallResuspension<CloudType>::preEvolve()
-{
-    // Hosts that evolve the cloud after writing the time (the stock
-    // icoUncoupledKinematicCloud function object) have already written this
-    // write time's parcels: persist the counters as they were then, so that a
-    // restart starts from a consistent state
-    const Time& time = this->owner().mesh().time();
-    snapshotValid_ = time.writeTime() && isFile(time.timePath()/"uniform"/"time");
-    if (snapshotValid_)
-    {
-        releasedSnap_ = released_;
-        releasedMassSnap_ = releasedMass_;
-        monolayerCreatedSnap_ = monolayerCreated_;
-    }
-
-    if (monolayer_ && !monolayerCreated_)
-    {
-        createMonolayer();
-        monolayerCreated_ = true;
-    }
-    // Hold the deposit out of the cloud while it moves: deposited parcels do
-    // not move, and the stock tracking would otherwise interpolate the flow
-    // and evaluate the particle forces for each of them several times a step.
-    // They are back in the cloud from postEvolve on (writing, counting,
-    // coupling fields and the next step see the full cloud).
-    holdDeposit();
-    CloudFunctionObject<CloudType>::preEvolve();
-}
-
-
-template<class CloudType>
-Foam::label Foam::WallResuspension<CloudType>::holdDeposit()
+void Foam::WallResuspension<CloudType>::reentrain(parcelType& p, const label f)
 {
     CloudType& cloud = this->owner();
-    const label nHeld0 = held_.size();
-    label nOrphan = 0;
-    for (parcelType& p : cloud)
+    const vector& n = faceNormal_[f];
+    const scalar dist = (faceCentre_[f] - p.position()) & n;
+    p.active(true);
+    p.typeId() = releasedTypeId;
+    p.U() = cloud.U()[p.cell()];
+    if (dist < 0.5*p.d())
     {
-        if (p.active()) continue;
-        if (cellWallFaces_[p.cell()].size())
-        {
-            held_.append(&p);
-        }
-        else
-        {
-            ++nOrphan;      // inactive but not in a deposit-wall cell
-        }
+        p.track(-(0.5*p.d() - dist)*n, 0);
     }
-    for (label i = nHeld0; i < held_.size(); ++i)
-    {
-        cloud.remove(held_[i]);
-    }
-    return nOrphan;
 }
 
 
 template<class CloudType>
-void Foam::WallResuspension<CloudType>::postEvolve()
+void Foam::WallResuspension<CloudType>::reduceCounters
+(
+    const labelList& releasedFace,
+    const labelList& releasedMechanism,
+    const scalarList& releasedMass
+)
 {
-    const auto clock0 = std::chrono::steady_clock::now();
-    CloudType& cloud = this->owner();
-    const fvMesh& mesh = cloud.mesh();
-    const polyBoundaryMesh& bm = mesh.boundaryMesh();
-    const Time& time = mesh.time();
-    const scalar dt = time.deltaTValue();
-    const label timeIndex = time.timeIndex();
-    const bool writeNow = time.writeTime();
-    const scalar gravity = mag(cloud.g().value());
-    const volScalarField& rhoC = cloud.rho();
-    const volScalarField& muC = cloud.mu();
-    const uint64_t seed = coeffs_.seed;
-
-    updateFrictionVelocity();
-
+    // One reduction for everything summed: per slot remaining, remaining
+    // mass, sum of u* over the remaining parcels, area-weighted u* and area
+    // of the region, released per mechanism and released mass
     const label nSlots = patchIDs_.size();
-    labelList slotOf(bm.size(), -1);
-    forAll(patchIDs_, slot) slotOf[patchIDs_[slot]] = slot;
-
-    labelList remaining(nSlots, Zero);
-    scalarList remainingMass(nSlots, Zero);
-    scalarList sumUTauDeposit(nSlots, Zero);   // sum of u* over remaining parcels
-    List<FixedList<label, 3>> releasedNow(nSlots, FixedList<label, 3>(Zero));
-    scalarList releasedMassNow(nSlots, Zero);
-    label nBiased = 0;
-    label nOrphan = 0;
-    scalar maxProb = 0;
-
-    List<scalarField> number(nSlots), mass(nSlots), rate(nSlots);
-    if (writeNow)
-    {
-        forAll(patchIDs_, slot)
-        {
-            const label nf = bm[patchIDs_[slot]].size();
-            number[slot].setSize(nf, Zero);
-            mass[slot].setSize(nf, Zero);
-            rate[slot].setSize(nf, Zero);
-        }
-    }
-
-    DynamicList<parcelType*> releasedParcels;
-
-    // The held deposit plus what was deposited during this step's motion
-    nOrphan = holdDeposit();
-
-    boolList isReleased(held_.size(), false);
-    forAll(held_, heldi)
-    {
-        parcelType& p = *held_[heldi];
-        const label facei = depositFace(p);
-        if (facei < 0) continue;    // not held (see holdDeposit)
-        const label patchi = bm.whichPatch(facei);
-        const label slot = slotOf[patchi];
-        const label local = facei - bm[patchi].start();
-        const label celli = p.cell();
-
-        const scalar uTau = uTau_[slot][local];
-        const fluidState fluid{rhoC[celli], muC[celli]/rhoC[celli]};
-        const scalar radius = 0.5*p.d();
-
-        forces F
-        {
-            dragForce(fluid, radius, uTau),
-            liftForce(coeffs_.lift, fluid, radius, uTau),
-            weight(radius, p.rho(), gravity)
-        };
-        // The parcel's own adhesion and (quenched) aerodynamic factor: drawn
-        // from its identity once, then cached
-        const parcelConstants& pc = constants(p);
-        F.drag *= pc.aeroFactor;
-        F.lift *= pc.aeroFactor;
-        const particleState ps
-        {
-            radius, p.rho(), coeffs_.contactRadius, pc.adhesionForce
-        };
-        const scalar k = coeffs_.k(fluid, uTau);
-        scalar r[3];
-        if (coeffs_.aeroNoise == aeroNoiseType::annealed)
-        {
-            annealedRates
-            (
-                coeffs_.mechanism, k, ps, F, coeffs_.frictionCoefficient,
-                coeffs_.aeroCv, r
-            );
-        }
-        else
-        {
-            mechanismRates
-            (
-                coeffs_.mechanism, k, ps, F, coeffs_.frictionCoefficient, r
-            );
-        }
-        const scalar rTotal = r[0] + r[1] + r[2];
-        const scalar prob = -std::expm1(-rTotal*dt);
-        maxProb = max(maxProb, prob);
-        if (prob > maxReleaseProbability_) ++nBiased;
-
-        const scalar dm = p.mass()*p.nParticle();
-        const uint64_t h =
-            hashKey(seed, 3, p.origProc(), p.origId(), timeIndex);
-        if (uniform01(h) < prob)
-        {
-            // which mechanism fired: probability r_m/sum r
-            scalar u = uniform01(mix64(h))*rTotal;
-            label m = 0;
-            while (m < 2 && (u >= r[m] || r[m] <= 0)) { u -= r[m]; ++m; }
-            releasedNow[slot][m]++;
-            releasedMassNow[slot] += dm;
-            releasedParcels.append(&p);
-            isReleased[heldi] = true;
-        }
-        else
-        {
-            remaining[slot]++;
-            remainingMass[slot] += dm;
-            sumUTauDeposit[slot] += uTau;
-            if (writeNow)
-            {
-                const scalar A = mesh.magSf().boundaryField()[patchi][local];
-                number[slot][local] += p.nParticle()/A;
-                mass[slot][local] += dm/A;
-                rate[slot][local] += p.nParticle()*rTotal/A;
-            }
-        }
-    }
-
-    // Released parcels: removed, or back into the flow. Everything else held
-    // returns to the cloud.
-    forAll(held_, heldi)
-    {
-        if (!isReleased[heldi]) cloud.addParticle(held_[heldi]);
-    }
-    held_.clear();
-    for (parcelType* pPtr : releasedParcels)
-    {
-        parcelType& p = *pPtr;
-        constants_.erase(parcelKey(p));
-        if (releaseMode_ == releaseModeType::remove)
-        {
-            delete pPtr;
-        }
-        else
-        {
-            cloud.addParticle(pPtr);
-            const label facei = depositFace(p);
-            const vector n(mesh.faceAreas()[facei]/mag(mesh.faceAreas()[facei]));
-            const scalar dist = (mesh.faceCentres()[facei] - p.position()) & n;
-            p.active(true);
-            p.typeId() = releasedTypeId;
-            p.U() = cloud.U()[p.cell()];
-            if (dist < 0.5*p.d())
-            {
-                p.track(-(0.5*p.d() - dist)*n, 0);
-            }
-        }
-    }
-
-    // Global counters
-    Pstream::listCombineGather(remaining, plusEqOp<label>());
-    Pstream::listCombineScatter(remaining);
-    Pstream::listCombineGather(remainingMass, plusEqOp<scalar>());
-    Pstream::listCombineScatter(remainingMass);
-    Pstream::listCombineGather(sumUTauDeposit, plusEqOp<scalar>());
-    Pstream::listCombineScatter(sumUTauDeposit);
-    Pstream::listCombineGather(releasedMassNow, plusEqOp<scalar>());
-    Pstream::listCombineScatter(releasedMassNow);
-    reduce(nBiased, sumOp<label>());
-    reduce(nOrphan, sumOp<label>());
-    reduce(maxProb, maxOp<scalar>());
+    enum { nRem, mRem, uRem, uA, A, rel0, rel1, rel2, mRel, width };
+    scalarList sums(width*nSlots, Zero);
     forAll(patchIDs_, slot)
     {
+        scalar* s = &sums[width*slot];
+        for (label f = faceStart_[slot]; f < faceStart_[slot + 1]; ++f)
+        {
+            s[nRem] += faceCount_[f];
+            s[mRem] += faceMass_[f];
+            s[uRem] += faceCount_[f]*uTau_[f];
+            if (inRegion_[f])
+            {
+                s[uA] += faceArea_[f]*uTau_[f];
+                s[A] += faceArea_[f];
+            }
+        }
+    }
+    forAll(releasedFace, k)
+    {
+        scalar* s = &sums[width*slotOf(releasedFace[k])];
+        s[rel0 + releasedMechanism[k]] += 1;
+        s[mRel] += releasedMass[k];
+    }
+    Pstream::listCombineGather(sums, plusEqOp<scalar>());
+    Pstream::listCombineScatter(sums);
+
+    forAll(patchIDs_, slot)
+    {
+        const scalar* s = &sums[width*slot];
+        remaining_[slot] = label(s[nRem] + 0.5);
+        remainingMass_[slot] = s[mRem];
+        sumUTauDeposit_[slot] = s[uRem];
+        uTauMean_[slot] = s[A] > 0 ? s[uA]/s[A] : 0;
         for (label m = 0; m < 3; ++m)
         {
-            label n = releasedNow[slot][m];
-            reduce(n, sumOp<label>());
-            released_[slot][m] += n;
+            released_[slot][m] += label(s[rel0 + m] + 0.5);
         }
-        releasedMass_[slot] += releasedMassNow[slot];
+        releasedMass_[slot] += s[mRel];
     }
+}
 
-    // Area-mean friction velocity over the deposit region
-    scalarList sumUA(nSlots, Zero), sumA(nSlots, Zero);
-    forAll(patchIDs_, slot)
-    {
-        const scalarField& A = mesh.magSf().boundaryField()[patchIDs_[slot]];
-        forAll(A, i)
-        {
-            if (!inRegion_[slot][i]) continue;
-            sumUA[slot] += A[i]*uTau_[slot][i];
-            sumA[slot] += A[i];
-        }
-    }
-    Pstream::listCombineGather(sumUA, plusEqOp<scalar>());
-    Pstream::listCombineScatter(sumUA);
-    Pstream::listCombineGather(sumA, plusEqOp<scalar>());
-    Pstream::listCombineScatter(sumA);
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::writeSeries()
+{
+    const fvMesh& mesh = this->owner().mesh();
+    const polyBoundaryMesh& bm = mesh.boundaryMesh();
+    const Time& time = mesh.time();
+    const label nSlots = patchIDs_.size();
 
     if (Pstream::master() && files_.empty())
     {
@@ -785,37 +917,480 @@ void Foam::WallResuspension<CloudType>::postEvolve()
         const word& pn = bm[patchIDs_[slot]].name();
         const label nReleased =
             released_[slot][0] + released_[slot][1] + released_[slot][2];
-        const label deposited = remaining[slot] + nReleased;
+        const label deposited = remaining_[slot] + nReleased;
         const scalar fraction =
-            deposited > 0 ? scalar(remaining[slot])/deposited : 1;
-        const scalar uMean = sumA[slot] > 0 ? sumUA[slot]/sumA[slot] : 0;
+            deposited > 0 ? scalar(remaining_[slot])/deposited : 1;
+        const scalar uDeposit =
+            remaining_[slot] > 0 ? sumUTauDeposit_[slot]/remaining_[slot] : 0;
 
-        Info<< "    " << this->modelName() << " " << pn << ": u* = " << uMean
-            << " m/s, remaining " << remaining[slot] << "/" << deposited
-            << " (" << fraction << "), released " << nReleased
-            << " (rolling " << released_[slot][0]
+        Info<< "    " << this->modelName() << " " << pn << ": u* = "
+            << uTauMean_[slot] << " m/s, remaining " << remaining_[slot]
+            << "/" << deposited << " (" << fraction << "), released "
+            << nReleased << " (rolling " << released_[slot][0]
             << ", sliding " << released_[slot][1]
             << ", pulloff " << released_[slot][2] << ")";
         if (slot == nSlots - 1)
         {
-            const std::chrono::duration<double> elapsed =
-                std::chrono::steady_clock::now() - clock0;
-            Info<< ", model time " << elapsed.count() << " s";
+            Info<< ", model time " << modelTime_ << " s";
         }
         Info<< endl;
 
         if (Pstream::master())
         {
             files_[slot]
-                << time.value() << ' ' << uMean << ' ' << deposited << ' '
-                << nReleased << ' ' << remaining[slot] << ' ' << fraction
-                << ' ' << released_[slot][0] << ' ' << released_[slot][1]
-                << ' ' << released_[slot][2] << ' ' << remainingMass[slot]
-                << ' '
-                << (remaining[slot] > 0 ? sumUTauDeposit[slot]/remaining[slot] : 0)
-                << endl;
+                << time.value() << ' ' << uTauMean_[slot] << ' ' << deposited
+                << ' ' << nReleased << ' ' << remaining_[slot] << ' '
+                << fraction << ' ' << released_[slot][0] << ' '
+                << released_[slot][1] << ' ' << released_[slot][2] << ' '
+                << remainingMass_[slot] << ' ' << uDeposit << endl;
         }
     }
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::writeFaceHistory()
+{
+    if (faceHistoryInterval_ <= 0) return;
+    const fvMesh& mesh = this->owner().mesh();
+    const polyBoundaryMesh& bm = mesh.boundaryMesh();
+    const Time& time = mesh.time();
+    const scalar t = time.value();
+    if (t < lastHistoryTime_ + faceHistoryInterval_*(1 - 1e-9)) return;
+    const bool first = historyFiles_.empty();
+    lastHistoryTime_ = t;
+
+    const label myProc = Pstream::myProcNo();
+    if (first && Pstream::master())
+    {
+        historyFiles_.setSize(patchIDs_.size());
+    }
+    forAll(patchIDs_, slot)
+    {
+        const label f0 = faceStart_[slot], nf = faceStart_[slot + 1] - f0;
+        // Every processor's faces, in a decomposition-independent order on
+        // the master: by face centre (x, then y, then z)
+        List<scalarField> u(Pstream::nProcs());
+        u[myProc] = SubField<scalar>(uTau_, nf, f0);
+        Pstream::gatherList(u);
+        List<vectorField> c(Pstream::nProcs());
+        List<scalarField> a(Pstream::nProcs());
+        List<labelList> count(Pstream::nProcs());
+        if (first)
+        {
+            c[myProc] = SubField<vector>(faceCentre_, nf, f0);
+            a[myProc] = SubField<scalar>(faceArea_, nf, f0);
+            count[myProc] = SubList<label>(faceCount_, nf, f0);
+            Pstream::gatherList(c);
+            Pstream::gatherList(a);
+            Pstream::gatherList(count);
+        }
+        if (!Pstream::master()) continue;
+
+        const scalarField allU(ListListOps::combine<scalarField>(u, accessOp<scalarField>()));
+        if (first)
+        {
+            const vectorField allC(ListListOps::combine<vectorField>(c, accessOp<vectorField>()));
+            const scalarField allA(ListListOps::combine<scalarField>(a, accessOp<scalarField>()));
+            const labelList allN(ListListOps::combine<labelList>(count, accessOp<labelList>()));
+            historyOrder_.setSize(patchIDs_.size());
+            labelList& order = historyOrder_[slot];
+            order.setSize(allC.size());
+            std::iota(order.begin(), order.end(), 0);
+            std::sort
+            (
+                order.begin(), order.end(),
+                [&](label i, label j)
+                {
+                    const point& pa = allC[i];
+                    const point& pb = allC[j];
+                    if (pa.x() != pb.x()) return pa.x() < pb.x();
+                    if (pa.y() != pb.y()) return pa.y() < pb.y();
+                    return pa.z() < pb.z();
+                }
+            );
+            const fileName dir(this->outputDir()/time.timeName(time.startTime().value()));
+            mkDir(dir);
+            const word& pn = bm[patchIDs_[slot]].name();
+            OFstream facesFile(dir/pn + "_faces.dat");
+            facesFile.precision(12);
+            facesFile
+                << "# wallResuspension " << this->modelName() << " patch " << pn
+                << ": deposit faces in the column order of " << pn
+                << "_uTau.dat (SI units: m, m2)" << nl
+                << "# x y z area deposited" << nl;
+            for (const label k : order)
+            {
+                facesFile
+                    << allC[k].x() << ' ' << allC[k].y() << ' ' << allC[k].z()
+                    << ' ' << allA[k] << ' ' << allN[k] << nl;
+            }
+            historyFiles_.set(slot, new OFstream(dir/pn + "_uTau.dat"));
+            historyFiles_[slot].precision(8);
+            historyFiles_[slot]
+                << "# wallResuspension " << this->modelName() << " patch "
+                << pn << ": time [s], then u* [m/s] of each face of " << pn
+                << "_faces.dat, every " << faceHistoryInterval_ << " s" << nl;
+        }
+        OFstream& os = historyFiles_[slot];
+        os << t;
+        for (const label k : historyOrder_[slot]) os << ' ' << allU[k];
+        os << endl;
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * * Write * * * * * * * * * * * * * * * * //
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::writeHazard() const
+{
+    // The deposit is back in the cloud, after the airborne parcels and in
+    // the order of the arrays (returnDeposit): walk both together
+    const CloudType& cloud = this->owner();
+    IOField<scalar> hazard
+    (
+        cloud.fieldIOobject(hazardFieldName, IOobject::NO_READ),
+        cloud.size()
+    );
+    label i = 0, j = 0;
+    for (const parcelType& p : cloud)
+    {
+        const bool mine = j < parcel_.size() && &p == parcel_[j];
+        hazard[i++] = mine ? hazard_[j++] : 0;
+    }
+    if (j != parcel_.size())
+    {
+        FatalErrorInFunction
+            << this->modelName() << ": " << parcel_.size() - j << " deposited"
+            << " parcels are not in the cloud at write time" << exit(FatalError);
+    }
+    // binary: the hazard must restart exactly
+    hazard.writeObject
+    (
+        IOstream::BINARY, IOstream::currentVersion,
+        cloud.mesh().time().writeCompression(), cloud.size() > 0
+    );
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::writeProperties()
+{
+    const polyBoundaryMesh& bm = this->owner().mesh().boundaryMesh();
+    const labelList remaining(countDeposit());
+    forAll(patchIDs_, slot)
+    {
+        const word& pn = bm[patchIDs_[slot]].name();
+        labelList r(3);
+        forAll(r, m) r[m] = released_[slot][m];
+        this->setModelProperty("released_" + pn, r);
+        this->setModelProperty("releasedMass_" + pn, releasedMass_[slot]);
+        this->setModelProperty("remaining_" + pn, remaining[slot]);
+    }
+    this->setModelProperty("monolayerCreated", monolayerCreated_);
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::writeFields() const
+{
+    const fvMesh& mesh = this->owner().mesh();
+    const label nFaces = faceArea_.size();
+    scalarField number(nFaces, Zero), mass(nFaces, Zero), rate(nFaces, Zero);
+    forAll(parcel_, i)
+    {
+        const label f = face_[i];
+        const scalar nP = parcel_[i]->nParticle();
+        scalar r = 0;
+        for (label m = 0; m < nMech_; ++m) r += this->rate(i, m);
+        number[f] += nP;
+        mass[f] += mass_[i];
+        rate[f] += nP*r;
+    }
+    number /= faceArea_;
+    mass /= faceArea_;
+    rate /= faceArea_;
+
+    const auto writeOne = [&]
+    (
+        const word& name, const dimensionSet& dims, const scalarField& values
+    )
+    {
+        volScalarField fld
+        (
+            IOobject
+            (
+                "resuspension" + name, mesh.time().timeName(), mesh,
+                IOobject::NO_READ, IOobject::NO_WRITE, false
+            ),
+            mesh,
+            dimensionedScalar(dims, Zero),
+            calculatedFvPatchScalarField::typeName
+        );
+        forAll(patchIDs_, slot)
+        {
+            const label f0 = faceStart_[slot];
+            fld.boundaryFieldRef()[patchIDs_[slot]] ==
+                scalarField(SubField<scalar>(values, faceStart_[slot + 1] - f0, f0));
+        }
+        fld.write();
+    };
+    writeOne("DepositedNumber", dimless/dimArea, number);
+    writeOne("DepositedMass", dimMass/dimArea, mass);
+    writeOne("ReleaseRate", dimless/dimArea/dimTime, rate);
+    writeOne("FrictionVelocity", dimVelocity, uTau_);
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::write()
+{
+    // Hosts that write the time before evolving the cloud had it written in
+    // preEvolve, as of the parcels then written
+    if (!writtenBeforeEvolve_)
+    {
+        writeHazard();
+        writeProperties();
+    }
+    writeFields();
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+template<class CloudType>
+Foam::WallResuspension<CloudType>::WallResuspension
+(
+    const dictionary& dict,
+    CloudType& owner,
+    const word& modelName
+)
+:
+    CloudFunctionObject<CloudType>(dict, owner, modelName, typeName),
+    coeffs_(),
+    patchIDs_(),
+    releaseMode_(releaseModeType::remove),
+    maxReleaseProbability_(0.2),
+    maxHazardStep_(0),
+    faceHistoryInterval_(0),
+    nMech_(1),
+    mech_(mechanismType::rolling),
+    shape_(false, 0),
+    monolayer_(false),
+    monolayerPatch_(-1),
+    monolayerN_(0),
+    monolayerDiameter_(0),
+    monolayerNParticle_(1),
+    monolayerHasBox_(false),
+    monolayerBox_(),
+    monolayerCreated_(false),
+    held_(false),
+    loaded_(false),
+    startTimeName_(owner.mesh().time().timeName()),
+    writtenBeforeEvolve_(false),
+    modelTime_(0),
+    lastHistoryTime_(-GREAT)
+{
+    const checkedDictionary cd(this->coeffDict(), {"type", "defaultCoeffs"});
+    readControls(cd);
+    readMonolayer(cd);
+    coeffs_ = resuspensionCoeffs(cd);
+    cd.checkUnknown();
+
+    if (coeffs_.mechanism == mechanismType::all)
+    {
+        nMech_ = 3;
+        mech_ = {mechanismType::rolling, mechanismType::sliding, mechanismType::pulloff};
+    }
+    else
+    {
+        nMech_ = 1;
+        mech_[0] = coeffs_.mechanism;
+    }
+    shape_ = rateShape
+    (
+        coeffs_.aeroNoise == aeroNoiseType::annealed, coeffs_.aeroCv
+    );
+
+    buildGeometry();
+
+    const label nSlots = patchIDs_.size();
+    released_.setSize(nSlots, FixedList<label, 3>(Zero));
+    releasedMass_.setSize(nSlots, Zero);
+    remaining_.setSize(nSlots, Zero);
+    remainingMass_.setSize(nSlots, Zero);
+    sumUTauDeposit_.setSize(nSlots, Zero);
+    uTauMean_.setSize(nSlots, Zero);
+    const polyBoundaryMesh& bm = owner.mesh().boundaryMesh();
+    forAll(patchIDs_, slot)
+    {
+        const word& pn = bm[patchIDs_[slot]].name();
+        labelList r(3, Zero);
+        this->getModelProperty("released_" + pn, r);
+        if (r.size() == 3) forAll(r, m) released_[slot][m] = r[m];
+        this->getModelProperty("releasedMass_" + pn, releasedMass_[slot]);
+    }
+    this->getModelProperty("monolayerCreated", monolayerCreated_);
+
+    Info<< "    " << typeName << " " << modelName << ": patches "
+        << cd.dict().get<wordList>("patches") << ", releaseMode "
+        << releaseModeTypeNames[releaseMode_] << nl;
+    coeffs_.write(Info);
+    if (monolayerCreated_)
+    {
+        Info<< "    restart: monolayer already created; released so far "
+            << released_ << endl;
+    }
+}
+
+
+template<class CloudType>
+Foam::WallResuspension<CloudType>::WallResuspension
+(
+    const WallResuspension<CloudType>& wr
+)
+:
+    CloudFunctionObject<CloudType>(wr),
+    coeffs_(wr.coeffs_),
+    patchIDs_(wr.patchIDs_),
+    releaseMode_(wr.releaseMode_),
+    maxReleaseProbability_(wr.maxReleaseProbability_),
+    maxHazardStep_(wr.maxHazardStep_),
+    faceHistoryInterval_(wr.faceHistoryInterval_),
+    nMech_(wr.nMech_),
+    mech_(wr.mech_),
+    shape_(wr.shape_),
+    monolayer_(wr.monolayer_),
+    monolayerPatch_(wr.monolayerPatch_),
+    monolayerN_(wr.monolayerN_),
+    monolayerDiameter_(wr.monolayerDiameter_),
+    monolayerNParticle_(wr.monolayerNParticle_),
+    monolayerHasBox_(wr.monolayerHasBox_),
+    monolayerBox_(wr.monolayerBox_),
+    monolayerCreated_(wr.monolayerCreated_),
+    cellDepositFaces_(wr.cellDepositFaces_),
+    faceStart_(wr.faceStart_),
+    inRegion_(wr.inRegion_),
+    faceArea_(wr.faceArea_),
+    faceCentre_(wr.faceCentre_),
+    faceNormal_(wr.faceNormal_),
+    faceCell_(wr.faceCell_),
+    meshFace_(wr.meshFace_),
+    faceCount_(wr.faceArea_.size(), Zero),
+    faceMass_(wr.faceArea_.size(), Zero),
+    uTau_(wr.uTau_),
+    dragScale_(wr.dragScale_),
+    liftScale_(wr.liftScale_),
+    hazardRate_(wr.hazardRate_),
+    held_(false),
+    loaded_(false),
+    startTimeName_(wr.startTimeName_),
+    released_(wr.released_),
+    releasedMass_(wr.releasedMass_),
+    remaining_(wr.remaining_),
+    remainingMass_(wr.remainingMass_),
+    sumUTauDeposit_(wr.sumUTauDeposit_),
+    uTauMean_(wr.uTauMean_),
+    writtenBeforeEvolve_(false),
+    modelTime_(0),
+    lastHistoryTime_(-GREAT)
+{}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::preEvolve()
+{
+    const auto clock0 = std::chrono::steady_clock::now();
+    const Time& time = this->owner().mesh().time();
+
+    if (!loaded_)
+    {
+        checkSetUp();
+        loadDeposit();
+        loaded_ = true;
+    }
+
+    // Hosts that evolve the cloud after writing the time (the stock
+    // icoUncoupledKinematicCloud function object) have already written this
+    // write time's parcels: write the hazard and counters as of now, aligned
+    // with what was written, so that a restart starts from a consistent state
+    writtenBeforeEvolve_ =
+        time.writeTime() && isFile(time.timePath()/"uniform"/"time");
+    if (writtenBeforeEvolve_)
+    {
+        writeHazard();
+        writeProperties();
+    }
+
+    // Hold the deposit out of the cloud while it moves: deposited parcels do
+    // not move, and the stock tracking would otherwise interpolate the flow
+    // and evaluate the particle forces for each of them several times a step.
+    // They are back in the cloud from postEvolve on (writing, counting,
+    // coupling fields and the next step see the full cloud).
+    holdDeposit();
+    if (monolayer_ && !monolayerCreated_)
+    {
+        createMonolayer();
+        monolayerCreated_ = true;
+        collectNewDeposit();
+    }
+    modelTime_ = seconds(clock0);
+    CloudFunctionObject<CloudType>::preEvolve();
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::postEvolve()
+{
+    const auto clock0 = std::chrono::steady_clock::now();
+
+    // What this step's motion deposited joins the held deposit
+    label nOrphan = collectNewDeposit();
+
+    updateFaceState();
+
+    DynamicList<parcelType*> releasedParcels;
+    DynamicList<label> releasedFace, releasedMechanism;
+    label nBiased = 0;
+    scalar maxHazardStep = 0;
+    release(releasedParcels, releasedFace, releasedMechanism, nBiased, maxHazardStep);
+
+    // Released parcels: removed, or back into the flow; the rest of the
+    // deposit returns to the cloud after the airborne parcels
+    scalarList releasedMass(releasedParcels.size());
+    forAll(releasedParcels, k)
+    {
+        parcelType* p = releasedParcels[k];
+        releasedMass[k] = p->mass()*p->nParticle();
+        if (releaseMode_ == releaseModeType::remove)
+        {
+            delete p;
+        }
+        else
+        {
+            this->owner().addParticle(p);
+            reentrain(*p, releasedFace[k]);
+        }
+    }
+    returnDeposit();
+
+    reduceCounters(releasedFace, releasedMechanism, releasedMass);
+    {
+        // the warnings' counts, in one more reduction
+        scalarList w({scalar(nOrphan), scalar(nBiased)});
+        Pstream::listCombineGather(w, plusEqOp<scalar>());
+        Pstream::listCombineScatter(w);
+        nOrphan = label(w[0]);
+        nBiased = label(w[1]);
+        if (nBiased) reduce(maxHazardStep, maxOp<scalar>());
+    }
+    writeFaceHistory();
+    modelTime_ += seconds(clock0);
+    writeSeries();
+
     if (nOrphan)
     {
         WarningInFunction
@@ -828,32 +1403,9 @@ void Foam::WallResuspension<CloudType>::postEvolve()
         WarningInFunction
             << this->modelName() << ": " << nBiased << " parcels with release"
             << " probability per step above maxReleaseProbability "
-            << maxReleaseProbability_ << " (max " << maxProb << "): reduce"
-            << " deltaT to resolve the change of the rate within a step"
-            << endl;
-    }
-
-    if (writeNow)
-    {
-        forAll(patchIDs_, slot)
-        {
-            const word& pn = bm[patchIDs_[slot]].name();
-            const auto& rel = snapshotValid_ ? releasedSnap_ : released_;
-            labelList r(3);
-            forAll(r, m) r[m] = rel[slot][m];
-            this->setModelProperty("released_" + pn, r);
-            this->setModelProperty
-            (
-                "releasedMass_" + pn,
-                snapshotValid_ ? releasedMassSnap_[slot] : releasedMass_[slot]
-            );
-        }
-        this->setModelProperty
-        (
-            "monolayerCreated",
-            snapshotValid_ ? monolayerCreatedSnap_ : monolayerCreated_
-        );
-        writeFields(number, mass, rate);
+            << maxReleaseProbability_ << " (max " << -std::expm1(-maxHazardStep)
+            << "): reduce deltaT to resolve the change of the rate within a"
+            << " step" << endl;
     }
 
     CloudFunctionObject<CloudType>::postEvolve();

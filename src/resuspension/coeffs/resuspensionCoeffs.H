@@ -20,7 +20,7 @@ Description
     aeroNoise            none;     // none | quenched | annealed (RANS);
                                    // none for LES (the shear fluctuates)
     aeroCv               0.2;      // rms/mean of drag and lift [-], >= 0
-    seed                 1;        // random stream seed, >= 0
+    seed                 1;        // random stream seed, whole number >= 0
     \endverbatim
 
 \*---------------------------------------------------------------------------*/
@@ -28,7 +28,7 @@ Description
 #ifndef resuspensionCoeffs_H
 #define resuspensionCoeffs_H
 
-#include "dictionary.H"
+#include "checkedDictionary.H"
 #include "resuspensionPhysics.H"
 
 namespace Foam
@@ -36,34 +36,27 @@ namespace Foam
 namespace resuspension
 {
 
-//- Read a scalar keyword and check it against (min, max) with open/closed ends
-scalar readScalarInRange
-(
-    const dictionary& dict,
-    const word& key,
-    scalar lower,
-    bool lowerInclusive,
-    scalar upper = GREAT,
-    const char* unit = ""
-);
-
 struct resuspensionCoeffs
 {
-    scalar contactRadius;
-    scalar jkrForce;
-    scalar roughnessFactor;
-    scalar adhesionSpread;
-    mechanismType mechanism;
-    scalar frictionCoefficient;
-    liftType lift;
-    frequencyModelType frequencyModel;
-    scalar frequency;
-    aeroNoiseType aeroNoise;
-    scalar aeroCv;
-    label seed;
+    scalar contactRadius = 0;
+    scalar jkrForce = 0;
+    scalar roughnessFactor = 1;
+    scalar adhesionSpread = 0;
+    mechanismType mechanism = mechanismType::rolling;
+    scalar frictionCoefficient = 0;
+    liftType lift = liftType::none;
+    frequencyModelType frequencyModel = frequencyModelType::constant;
+    scalar frequency = 0;
+    aeroNoiseType aeroNoise = aeroNoiseType::none;
+    scalar aeroCv = 0;
+    label seed = 0;
 
-    //- Read and check
-    explicit resuspensionCoeffs(const dictionary& dict);
+    //- Unset (every value is read by the constructor below)
+    resuspensionCoeffs() = default;
+
+    //- Read and check (the keywords are declared to dict, whose owner
+    //  calls checkUnknown() once everything is read)
+    explicit resuspensionCoeffs(const checkedDictionary& dict);
 
     //- Mean adhesion F_JKR/f_r [N]
     scalar meanAdhesion() const { return jkrForce/roughnessFactor; }

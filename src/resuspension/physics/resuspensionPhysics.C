@@ -51,9 +51,124 @@ Foam::scalar Foam::resuspension::dragForce
     const fluidState& f, scalar radius, scalar frictionVelocity
 )
 {
-    const scalar mu = f.density*f.kinematicViscosity;
-    return 1.7009*6.0*pi*mu*radius
-        *(radius*frictionVelocity*frictionVelocity/f.kinematicViscosity);
+    // 1.7009 6 pi mu Rp (Rp u*^2/nu) with mu = rho nu
+    return dragPerRadiusSquared(f, frictionVelocity)*radius*radius;
+}
+
+
+Foam::scalar Foam::resuspension::dragPerRadiusSquared
+(
+    const fluidState& f, scalar frictionVelocity
+)
+{
+    return coefficients::oNeillDrag*6.0*pi*f.density
+        *frictionVelocity*frictionVelocity;
+}
+
+
+Foam::scalar Foam::resuspension::liftExponent(liftType model)
+{
+    switch (model)
+    {
+        case liftType::leightonAcrivos: return 4;
+        case liftType::hall: return coefficients::hallLiftExponent;
+        default: return 0;
+    }
+}
+
+
+Foam::scalar Foam::resuspension::liftScale
+(
+    liftType model, const fluidState& f, scalar frictionVelocity
+)
+{
+    // c rho nu^2 (Rp u*/nu)^n = [c rho nu^(2-n) u*^n] Rp^n
+    const scalar nu = f.kinematicViscosity;
+    switch (model)
+    {
+        case liftType::leightonAcrivos:
+        {
+            const scalar s = frictionVelocity/nu;
+            return coefficients::leightonAcrivosLift*f.density*nu*nu*s*s*s*s;
+        }
+        case liftType::hall:
+            return coefficients::hallLift*f.density*nu*nu
+                *std::pow(frictionVelocity/nu, coefficients::hallLiftExponent);
+        default:
+            return 0;
+    }
+}
+
+
+Foam::resuspension::rateTerms Foam::resuspension::mechanismTerms
+(
+    mechanismType m,
+    const particleState& p,
+    scalar weight,
+    liftType lift,
+    scalar muS,
+    scalar X
+)
+{
+    const scalar hold = p.adhesionForce + weight;
+    const scalar R = p.radius;
+    const scalar Rn = lift == liftType::none ? 0 : std::pow(R, liftExponent(lift));
+    switch (m)
+    {
+        case mechanismType::rolling:
+            return {p.contactRadius*hold, X*coefficients::rollingLever*R*R*R, X*p.contactRadius*Rn};
+        case mechanismType::sliding:
+            return {muS*hold, X*R*R, X*muS*Rn};
+        case mechanismType::pulloff:
+            return {hold, 0, X*Rn};
+        default:
+            return {hold, 0, 0};
+    }
+}
+
+
+Foam::resuspension::rateShape::rateShape(bool annealed, scalar cv)
+:
+    annealed_(annealed && cv > 0),
+    lnG_(),
+    g0_(0)
+{
+    if (!annealed_) return;
+    // G(y) = e sum_i w_i exp(-y/X_i), w_i = exp(-z_i^2/2)/sum, X_i > 0 only;
+    // ln G by log-sum-exp (no underflow), as resusfoam.zerod.kmc
+    std::vector<double> lnw, X;
+    double sumW = 0;
+    for (int i = 0; i < coefficients::annealedNodes; ++i)
+    {
+        const double z = coefficients::annealedZ0 + coefficients::annealedDz*i;
+        sumW += std::exp(-0.5*z*z);
+    }
+    for (int i = 0; i < coefficients::annealedNodes; ++i)
+    {
+        const double z = coefficients::annealedZ0 + coefficients::annealedDz*i;
+        const double x = std::max(0.0, 1.0 + cv*z);
+        if (x <= 0) continue;
+        lnw.push_back(-0.5*z*z - std::log(sumW));
+        X.push_back(x);
+        g0_ += std::exp(lnw.back());
+    }
+    g0_ *= std::exp(1.0);
+    const size_t n = size_t(std::lround((lnYMax - lnYMin)/dLnY)) + 1;
+    lnG_.resize(n);
+    std::vector<double> e(X.size());
+    for (size_t j = 0; j < n; ++j)
+    {
+        const double y = std::exp(lnYMin + dLnY*double(j));
+        double emax = -1e300;
+        for (size_t i = 0; i < X.size(); ++i)
+        {
+            e[i] = lnw[i] - y/X[i];
+            emax = std::max(emax, e[i]);
+        }
+        double s = 0;
+        for (size_t i = 0; i < X.size(); ++i) s += std::exp(e[i] - emax);
+        lnG_[j] = 1.0 + emax + std::log(s);
+    }
 }
 
 
@@ -62,17 +177,9 @@ Foam::scalar Foam::resuspension::liftForce
     liftType model, const fluidState& f, scalar radius, scalar frictionVelocity
 )
 {
-    const scalar nu = f.kinematicViscosity;
-    const scalar rePlus = radius*frictionVelocity/nu;
-    switch (model)
-    {
-        case liftType::leightonAcrivos:
-            return 9.22*f.density*nu*nu*std::pow(rePlus, 4);
-        case liftType::hall:
-            return 20.9*f.density*nu*nu*std::pow(rePlus, 2.31);
-        default:
-            return 0;
-    }
+    if (model == liftType::none) return 0;
+    return liftScale(model, f, frictionVelocity)
+        *std::pow(radius, liftExponent(model));
 }
 
 
@@ -102,7 +209,8 @@ Foam::scalar Foam::resuspension::mechanismRate
             return activatedRate
             (
                 k, p.contactRadius*hold,
-                1.4*p.radius*F.drag + p.contactRadius*F.lift
+                coefficients::rollingLever*p.radius*F.drag
+              + p.contactRadius*F.lift
             );
         case mechanismType::sliding:
             return activatedRate(k, muS*hold, F.drag + muS*F.lift);
@@ -149,9 +257,9 @@ void Foam::resuspension::annealedRates
 {
     scalar sumW = 0;
     scalar acc[3] = {0, 0, 0};
-    for (int i = 0; i <= 120; ++i)
+    for (int i = 0; i < coefficients::annealedNodes; ++i)
     {
-        const scalar z = -6.0 + 0.1*i;
+        const scalar z = coefficients::annealedZ0 + coefficients::annealedDz*i;
         const scalar w = std::exp(-0.5*z*z);
         const scalar X = std::max(scalar(0), 1 + cv*z);
         const forces Fi{X*F.drag, X*F.lift, F.weight};
@@ -169,7 +277,7 @@ Foam::scalar Foam::resuspension::burstFrequency
     const fluidState& f, scalar frictionVelocity
 )
 {
-    return 0.00658*frictionVelocity*frictionVelocity/f.kinematicViscosity;
+    return coefficients::burstFrequency*frictionVelocity*frictionVelocity/f.kinematicViscosity;
 }
 
 

@@ -44,6 +44,8 @@ SourceFiles
 #include "word.H"
 #include "Enum.H"
 #include <cstdint>
+#include <cmath>
+#include <vector>
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -51,6 +53,37 @@ namespace Foam
 {
 namespace resuspension
 {
+
+//- The empirical constants of the laws, each with its source (the Python
+//  side, lib/resusfoam/physics.py, holds the same values)
+namespace coefficients
+{
+    //- O'Neill (1968): drag on a sphere touching a wall in a linear shear
+    //  flow is 1.7009 times the Stokes drag at the centre's velocity [-]
+    constexpr scalar oNeillDrag = 1.7009;
+
+    //- Rolling lever arm of the drag about the contact edge, in particle
+    //  radii (review eq. 6, after Reeks & Hall 2001) [-]
+    constexpr scalar rollingLever = 1.4;
+
+    //- Leighton & Acrivos (1985) lift on a sphere touching a wall:
+    //  FL = 9.22 rho nu^2 (Rp u*/nu)^4 [-]
+    constexpr scalar leightonAcrivosLift = 9.22;
+
+    //- Hall (1988) measured lift: FL = 20.9 rho nu^2 (Rp u*/nu)^2.31 [-]
+    constexpr scalar hallLift = 20.9;
+    constexpr scalar hallLiftExponent = 2.31;
+
+    //- Burst frequency of the near-wall turbulence, k = 0.00658 u*^2/nu
+    //  (Reeks & Hall 2001, the Rock'n'Roll model's frequency) [-]
+    constexpr scalar burstFrequency = 0.00658;
+
+    //- Annealed quadrature: nodes z_i = annealedZ0 + annealedDz i,
+    //  i = 0..annealedNodes-1 (as resusfoam.physics.ANNEALED_Z)
+    constexpr scalar annealedZ0 = -6.0;
+    constexpr scalar annealedDz = 0.1;
+    constexpr int annealedNodes = 121;
+}
 
 //- Detachment mechanisms
 enum class mechanismType { rolling, sliding, pulloff, all };
@@ -141,6 +174,76 @@ void annealedRates
     scalar aeroCv,
     scalar rates[3]
 );
+
+//- Drag per squared particle radius, Fd = dragPerRadiusSquared Rp^2
+//  [N/m2] (dragForce is this times Rp^2)
+scalar dragPerRadiusSquared(const fluidState& f, scalar frictionVelocity);
+
+//- Lift exponent n of FL = liftScale Rp^n [-] (0 for no lift)
+scalar liftExponent(liftType model);
+
+//- Lift scale, FL = liftScale Rp^liftExponent [N/m^n] (liftForce is this
+//  times Rp^n)
+scalar liftScale(liftType model, const fluidState& f, scalar frictionVelocity);
+
+//- A mechanism's rate written for a deposit whose forces scale with the
+//  wall shear: r = k shape(resisting/D), D = dragArm*dragPerRadiusSquared
+//  + liftArm*liftScale; the arms hold the particle's geometry (and the
+//  quenched aerodynamic factor X), so that the per-step work per parcel is
+//  two multiplications, a division and one exp (mechanismRate is the
+//  reference; resusFoamPhysicsVectors checks that both agree)
+struct rateTerms
+{
+    scalar resisting;   // a0 (Fa + Fg) | muS (Fa + Fg) | Fa + Fg  [N m | N]
+    scalar dragArm;     // X 1.4 Rp^3 | X Rp^2 | 0                [m^3 | m^2]
+    scalar liftArm;     // X a0 Rp^n | X muS Rp^n | X Rp^n         [m^(n+1) | m^n]
+};
+
+//- The terms of one mechanism (not 'all') for particle p with weight Fg [N],
+//  quenched aerodynamic factor X [-]
+rateTerms mechanismTerms
+(
+    mechanismType m,
+    const particleState& p,
+    scalar weight,
+    liftType lift,
+    scalar frictionCoefficient,
+    scalar aeroFactor
+);
+
+//- Shape of the activated rate, r/k = exp(1 - y) with y = R/D, or its
+//  average over the Gaussian factor X (annealed): G(y) = e sum_i w_i
+//  exp(-y/X_i), tabulated in ln y on [-12, 10] (step 0.001, linear in ln G)
+//  as resusfoam.zerod.kmc does
+class rateShape
+{
+    bool annealed_;
+    std::vector<double> lnG_;
+    double g0_;
+
+public:
+
+    static constexpr double lnYMin = -12.0;
+    static constexpr double lnYMax = 10.0;
+    static constexpr double dLnY = 0.001;
+
+    //- Plain exp(1 - y) for aeroCv <= 0 or !annealed
+    rateShape(bool annealed, scalar aeroCv);
+
+    //- r/k at y = R/D >= 0 [-]
+    inline scalar operator()(scalar y) const
+    {
+        if (!annealed_) return std::exp(1.0 - y);
+        if (!(y > 0)) return g0_;
+        const double u = (std::log(y) - lnYMin)/dLnY;
+        if (u < 0) return g0_;
+        const size_t n = lnG_.size() - 1;
+        if (u >= double(n)) return 0;
+        const size_t i = size_t(u);
+        const double w = u - double(i);
+        return std::exp(lnG_[i] + w*(lnG_[i + 1] - lnG_[i]));
+    }
+};
 
 //- Burst frequency 0.00658 u*^2/nu [Hz]
 scalar burstFrequency(const fluidState& f, scalar frictionVelocity);
