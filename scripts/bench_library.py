@@ -3,14 +3,17 @@
 
 All in one run, on one machine, as ratios: the laminarCouette case refined to ``--cells`` cells
 (2D, periodic), run for ``--steps`` steps (1) with the cloud switched off (flow solve only) and (2) with a
-monolayer of N deposited parcels for each N in ``--parcels``. Reported per step:
+monolayer of N deposited parcels for each N in ``--parcels``; then (unless ``--no-channel``) the same in 3D:
+a periodic channel of ``--channel-cells`` cells (10 x 1 x 10 mm, cyclic in x and z) with
+``--channel-parcels`` deposited parcels. Reported per step:
   flow      wall time of the flow solve [s] (run 1: ExecutionTime increments)
-  model     wall time inside wallResuspension::postEvolve [s] (the model logs it every step)
+  model     wall time of wallResuspension's work in the step [s] (preEvolve hold + postEvolve; logged every step)
   cloud     everything the cloud adds (stock tracking of the inactive parcels + model) [s]
 and the ratios model/flow and cloud/flow, and the model cost per parcel (scaling with N).
 The first 5 steps are discarded (set-up, monolayer creation).
 
 Usage: scripts/bench_library.py [--cells 10000] [--steps 25] [--parcels 10000 30000 100000 300000]
+                                [--channel-cells 100000] [--channel-parcels 1000000] [--no-channel]
 """
 from __future__ import annotations
 
@@ -46,12 +49,57 @@ def per_step(log: str, skip: int = 5) -> tuple[float, float]:
     return float(dexe.mean()), float(model[skip:].mean()) if model.size > skip else 0.0
 
 
+def make_3d(case: Path, cells: int) -> tuple[int, int, int]:
+    """Turn a laminarCouette copy into a 3D channel of ~``cells`` cells: 10 x 1 x 10 mm, cyclic in x and z."""
+    ny = max(4, int(round((cells / 100) ** (1 / 3))))
+    nx = nz = max(2, int(round((cells / ny) ** 0.5)))
+    bmd = case / "system" / "blockMeshDict"
+    t = bmd.read_text()
+    t = t.replace("(0 0 1) (10 0 1) (10 1 1) (0 1 1)", "(0 0 10) (10 0 10) (10 1 10) (0 1 10)")
+    t = t.replace("(2 20 1)", f"({nx} {ny} {nz})")
+    t = re.sub(r"frontAndBack \{ type empty; faces \(\(0 1 2 3\) \(4 7 6 5\)\); \}",
+               "front { type cyclic; neighbourPatch back; faces ((0 1 2 3)); }\n"
+               "    back { type cyclic; neighbourPatch front; faces ((4 7 6 5)); }", t)
+    bmd.write_text(t)
+    for field in ("U", "p"):
+        f = case / "0" / field
+        f.write_text(re.sub(r"frontAndBack \{ type empty; \}", '"(front|back)" { type cyclic; }', f.read_text()))
+    return nx, ny, nz
+
+
+def run_set(label: str, base: Path, work: Path, parcels: list[int]) -> None:
+    """Flow-only run, then one run per deposit size; prints the table."""
+    flow = work / f"{label}-flow"
+    shutil.copytree(base, flow)
+    sh("foamDictionary constant/kinematicCloudProperties -entry solution/active -set false", flow)
+    t_flow, _ = per_step(sh("pimpleKinematicParcelFoam", flow))
+    print(f"[{label}] flow solve only: {t_flow * 1e3:.2f} ms/step")
+    print(f"{'mesh':>6} {'parcels':>9} {'model ms/step':>14} {'model/flow':>11} {'model ns/parcel':>16} "
+          f"{'cloud/flow':>11}")
+    for n in parcels:
+        case = work / f"{label}-n{n}"
+        shutil.copytree(base, case)
+        sh(f"foamDictionary constant/kinematicCloudProperties -entry "
+           f"cloudFunctions/resuspension/monolayer/nParcels -set {n}", case)
+        sh("foamDictionary constant/kinematicCloudProperties -entry cloudFunctions/resuspension/frequency "
+           "-set 1e-6", case)  # keep the deposit in place: every step costs the full N
+        t_all, t_model = per_step(sh("pimpleKinematicParcelFoam", case))
+        print(f"{label:>6} {n:9d} {t_model * 1e3:14.3f} {t_model / t_flow:11.4f} {t_model / n * 1e9:16.1f} "
+              f"{(t_all - t_flow) / t_flow:11.4f}")
+        shutil.rmtree(case)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cells", type=int, default=10000, help="number of flow cells (2D, nx = 4 ny) [-], default 10000")
     ap.add_argument("--steps", type=int, default=25, help="time steps per run [-], default 25")
     ap.add_argument("--parcels", type=int, nargs="+", default=[10000, 30000, 100000, 300000],
                     help="deposited monolayer sizes to time [-], default 10000 30000 100000 300000")
+    ap.add_argument("--channel-cells", type=int, default=100000,
+                    help="cells of the 3D channel (10 x 1 x 10 mm, cyclic in x and z) [-], default 100000")
+    ap.add_argument("--channel-parcels", type=int, nargs="+", default=[1000000],
+                    help="deposited parcels on the 3D channel's lower wall [-], default 1000000")
+    ap.add_argument("--no-channel", action="store_true", help="skip the 3D channel")
     args = ap.parse_args()
 
     ny = max(2, int(round((args.cells / 4) ** 0.5)))
@@ -68,22 +116,18 @@ def main() -> None:
     sh("foamDictionary 0/U -entry boundaryField/upperWall/uniformValue -set 'constant (3 0 0)'", base)
     print(f"mesh {nx} x {ny} = {nx * ny} cells, {args.steps} steps, dt {dt} s; work dir {work}")
 
-    flow = work / "flow"
-    shutil.copytree(base, flow)
-    sh("foamDictionary constant/kinematicCloudProperties -entry solution/active -set false", flow)
-    t_flow, _ = per_step(sh("pimpleKinematicParcelFoam", flow))
-    print(f"flow solve only: {t_flow * 1e3:.2f} ms/step")
-    print(f"{'parcels':>9} {'model ms/step':>14} {'model/flow':>11} {'model ns/parcel':>16} {'cloud/flow':>11}")
-    for n in args.parcels:
-        case = work / f"n{n}"
-        shutil.copytree(base, case)
-        sh(f"foamDictionary constant/kinematicCloudProperties -entry "
-           f"cloudFunctions/resuspension/monolayer/nParcels -set {n}", case)
-        sh("foamDictionary constant/kinematicCloudProperties -entry cloudFunctions/resuspension/frequency "
-           "-set 1e-6", case)  # keep the deposit in place: every step costs the full N
-        t_all, t_model = per_step(sh("pimpleKinematicParcelFoam", case))
-        print(f"{n:9d} {t_model * 1e3:14.3f} {t_model / t_flow:11.4f} {t_model / n * 1e9:16.1f} "
-              f"{(t_all - t_flow) / t_flow:11.4f}")
+    run_set("2d", base, work, args.parcels)
+
+    if not args.no_channel:
+        base3 = work / "base3d"
+        shutil.copytree(ROOT / "cases" / "laminarCouette", base3)
+        nx3, ny3, nz3 = make_3d(base3, args.channel_cells)
+        sh("blockMesh > log.blockMesh", base3)
+        sh(f"foamDictionary system/controlDict -entry endTime -set {args.steps * dt}", base3)
+        sh("foamDictionary system/controlDict -entry writeInterval -set 1000", base3)
+        sh("foamDictionary 0/U -entry boundaryField/upperWall/uniformValue -set 'constant (3 0 0)'", base3)
+        print(f"3D channel {nx3} x {ny3} x {nz3} = {nx3 * ny3 * nz3} cells")
+        run_set("3d", base3, work, args.channel_parcels)
     shutil.rmtree(work)
 
 

@@ -9,15 +9,7 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$ROOT/.cache/ofenv.sh"
 set -e
 JOBS=${1:-}
-[ "$JOBS" = "-j" ] && JOBS="-j${2:-2}" || JOBS="-j2"
-for dir in src/resuspension src/fvOptions src/solvers/pimpleKinematicParcelFoam src/utilities/resusFoamPhysicsVectors; do
-    [ -d "$ROOT/$dir" ] || continue
-    kind=""; case "$dir" in src/resuspension|src/fvOptions) kind=libso ;; esac
-    echo "[build] $dir"
-    if ! (cd "$ROOT/$dir" && wmake $JOBS $kind > "$ROOT/.cache/build-$(basename $dir).log" 2>&1); then
-        grep -E "error|Error" "$ROOT/.cache/build-$(basename $dir).log" | head -20 >&2
-        echo "[build] FAILED: $dir (log: .cache/build-$(basename $dir).log)" >&2
-        exit 1
-    fi
-done
+[ "$JOBS" = "-j" ] && JOBS="-j ${2:-2}" || JOBS="-j 2"
+# shellcheck disable=SC2086
+RESUSFOAM_BUILD_LOGS="$ROOT/.cache" "$ROOT/Allwmake" $JOBS
 echo "[build] done: $FOAM_USER_LIBBIN/libresusFoam.so, $FOAM_USER_APPBIN/pimpleKinematicParcelFoam"

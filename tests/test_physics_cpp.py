@@ -34,6 +34,9 @@ def test_cpp_physics_matches_vectors():
         for col in ("drag_force", "lift_force", "weight", "rate"):
             e, v = float(row[col]), float(g[col])
             assert v == pytest.approx(e, rel=1e-12, abs=1e-300), f"{row['case']} {col}: C++ {v} expected {e}"
+        # the library's per-step form (arms x per-face scales) gives the same rate
+        e, v = float(row["rate"]), float(g["rate_terms"])
+        assert v == pytest.approx(e, rel=1e-11, abs=1e-300), f"{row['case']} rate_terms: {v} expected {e}"
 
 
 def test_cpp_annealed_burst_and_adhesion_equal_python():
@@ -60,6 +63,9 @@ def test_cpp_annealed_burst_and_adhesion_equal_python():
             lift=float(row["lift_force"]), frequency=num["frequency"], aero_cv=0.3,
             friction_coefficient=num["friction_coefficient"])
         assert float(g["annealed_rate"]) == pytest.approx(annealed, rel=1e-10, abs=1e-300), row["case"]
+        # the tabulated annealed shape of the library's per-step form (ln G linear in ln y, step 0.001):
+        # relative error ~ (0.001)^2/8 |d2 lnG/dlny2| ~ y 1e-7, below 1e-5 for the rates that matter
+        assert float(g["annealed_rate_table"]) == pytest.approx(annealed, rel=2e-5, abs=1e-300), row["case"]
         n_positive += annealed > 0
         burst = physics.burst_frequency(num["friction_velocity"], num["kinematic_viscosity"])
         assert float(g["burst_frequency"]) == pytest.approx(burst, rel=1e-12, abs=1e-300)

@@ -73,10 +73,11 @@ int main(int argc, char* argv[])
         }
     }
 
-    std::cout << "case,drag_force,lift_force,weight,rate";
+    std::cout << "case,drag_force,lift_force,weight,rate,rate_terms";
     if (extra)
     {
-        std::cout << ",annealed_rate,burst_frequency,adhesion_zm1,adhesion_z2";
+        std::cout << ",annealed_rate,annealed_rate_table,burst_frequency,"
+            "adhesion_zm1,adhesion_z2";
     }
     std::cout << "\n" << std::setprecision(17);
     while (std::getline(in, line))
@@ -102,8 +103,29 @@ int main(int argc, char* argv[])
         scalar r[3];
         mechanismRates(m, num("frequency"), p, F, num("friction_coefficient"), r);
 
+        // The library's per-step form: r = k shape(R/D), D from the arms
+        // and the per-face scales (WallResuspension's hot loop)
+        const auto termsRate = [&](const rateShape& shape, scalar Xq)
+        {
+            scalar total = 0;
+            for (const mechanismType mi :
+                {mechanismType::rolling, mechanismType::sliding, mechanismType::pulloff})
+            {
+                if (m != mechanismType::all && m != mi) continue;
+                const rateTerms t = mechanismTerms
+                (
+                    mi, p, Fg, lift, num("friction_coefficient"), Xq
+                );
+                const scalar D =
+                    t.dragArm*dragPerRadiusSquared(fluid, uTau)
+                  + t.liftArm*liftScale(lift, fluid, uTau);
+                total += D > 0 ? num("frequency")*shape(t.resisting/D) : 0;
+            }
+            return total;
+        };
         std::cout << v.at(col["case"]) << ',' << Fd << ',' << FL << ',' << Fg
-            << ',' << (r[0] + r[1] + r[2]);
+            << ',' << (r[0] + r[1] + r[2]) << ','
+            << termsRate(rateShape(false, 0), X);
         if (extra)
         {
             const forces F1{Fd, FL, Fg};
@@ -113,6 +135,7 @@ int main(int argc, char* argv[])
                 m, num("frequency"), p, F1, num("friction_coefficient"), aeroCv, ra
             );
             std::cout << ',' << (ra[0] + ra[1] + ra[2]) << ','
+                << termsRate(rateShape(true, aeroCv), 1) << ','
                 << burstFrequency(fluid, uTau) << ','
                 << adhesionForce(num("adhesion_force"), 0.5, -1.0) << ','
                 << adhesionForce(num("adhesion_force"), 0.5, 2.0);

@@ -1,0 +1,201 @@
+"""The deposit survives what a long run goes through, and a damaged restart is refused.
+
+- Re-decomposition: 2 ranks (simple) -> reconstructPar -> 3 ranks (hierarchical) -> reconstructPar -> serial, to
+  the same end as a serial run: counts identical at every step (the hazard budget of each parcel travels with it
+  as the lagrangian field resuspensionHazard; its budget is a function of its identity).
+- Damaged restarts (output properties, lagrangian folder or hazard field missing, lagrangian files from another
+  write) stop with a FatalError naming the file; the monolayer is never laid again over survivors.
+- The library refuses what would corrupt its output: duplicate patches, typos in optional keywords (with the
+  nearest valid one), non-integers for integers, deposit patches wallDeposition does not deposit on, parcels
+  larger than the gap, and says the real range.
+"""
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from foamtools import copy_case, ensure_built, foam, read_csv, set_entry
+
+pytestmark = pytest.mark.foam
+
+CLOUD = "constant/kinematicCloudProperties"
+RES = "cloudFunctions/resuspension"
+COLUMNS = ("time", "deposited", "released", "remaining", "released_rolling")
+
+
+def _couette(path: Path, nx: int = 6) -> Path:
+    """laminarCouette with nx cells along the wall (so 2 and 3 ranks both own deposit faces)."""
+    case = copy_case("laminarCouette", path)
+    bmd = case / "system" / "blockMeshDict"
+    bmd.write_text(bmd.read_text().replace("(2 20 1)", f"({nx} 20 1)"))
+    return case
+
+
+def _decompose(case: Path, n: int, method: str, coeffs: str) -> None:
+    for d in case.glob("processor*"):
+        shutil.rmtree(d)
+    foam(f"foamDictionary system/decomposeParDict -entry numberOfSubdomains -set {n}", case)
+    foam(f"foamDictionary system/decomposeParDict -entry method -set {method}", case)
+    foam(f"foamDictionary system/decomposeParDict -entry coeffs -set '{coeffs}'", case)
+    foam("decomposePar -latestTime > log.decomposePar.$RANDOM 2>&1", case)
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    ensure_built()
+    case = _couette(tmp_path_factory.mktemp("integrity") / "serial")
+    foam("./Allrun --quick", case)
+    return read_csv(case / "resuspension.csv")
+
+
+def test_redecomposition_chain_identical_to_serial(serial, tmp_path):
+    case = _couette(tmp_path / "chain")
+    foam("./Allrun --quick --np 2 --end 1.6", case)        # 2 ranks, simple (2 1 1), writes every 0.8 s
+    foam("reconstructPar -latestTime > log.reconstructPar.1 2>&1", case)
+    assert (case / "1.6" / "lagrangian" / "kinematicCloud" / "resuspensionHazard").is_file()
+    _decompose(case, 3, "hierarchical", "{ n (3 1 1); order xyz; delta 0.001; }")
+    assert (case / "processor2" / "1.6" / "lagrangian" / "kinematicCloud" / "resuspensionHazard").is_file()
+    foam("foamDictionary system/controlDict -entry endTime -set 2.4", case)
+    foam("mpirun -np 3 pimpleKinematicParcelFoam -parallel > log.par3 2>&1", case)
+    foam("reconstructPar -latestTime > log.reconstructPar.2 2>&1", case)
+    for d in case.glob("processor*"):
+        shutil.rmtree(d)
+    foam("foamDictionary system/controlDict -entry endTime -set 4", case)
+    foam("pimpleKinematicParcelFoam > log.serial 2>&1", case)
+    foam("$RESUSFOAM_ROOT/.cache/venv/bin/resusfoam collect .", case)
+    chain = read_csv(case / "resuspension.csv")
+    assert chain["time"][-1] == pytest.approx(4.0)
+    assert 0.05 < chain["fraction_remaining"][-1] < 0.95, "the chain must cover a real release"
+    for col in COLUMNS:
+        np.testing.assert_array_equal(serial[col], chain[col], err_msg=col)
+    np.testing.assert_array_equal(serial["fraction_remaining"], chain["fraction_remaining"])
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    """A run stopped at a write time (1.6 s), to be damaged and restarted."""
+    ensure_built()
+    case = _couette(tmp_path_factory.mktemp("damage") / "base", nx=2)
+    foam("./Allrun --quick --end 1.6", case)
+    return case
+
+
+DAMAGE = [
+    # (what is removed, relative to the case; what the FatalError must name)
+    ("1.6/uniform/lagrangian/kinematicCloud/kinematicCloudOutputProperties", "kinematicCloudOutputProperties"),
+    ("1.6/lagrangian", "lagrangian/kinematicCloud"),
+    ("1.6/lagrangian/kinematicCloud/resuspensionHazard", "resuspensionHazard"),
+]
+
+
+@pytest.mark.parametrize("removed,named", DAMAGE, ids=[d[1] for d in DAMAGE])
+def test_damaged_restart_stops_naming_the_file(written, tmp_path, removed, named):
+    case = tmp_path / "c"
+    shutil.copytree(written, case)
+    target = case / removed
+    shutil.rmtree(target) if target.is_dir() else target.unlink()
+    foam("foamDictionary system/controlDict -entry endTime -set 2.4", case)
+    proc = foam("pimpleKinematicParcelFoam", case, check=False)
+    assert proc.returncode != 0
+    fatal = proc.stdout.split("FOAM FATAL ERROR", 1)
+    assert len(fatal) == 2, proc.stdout[-2000:]
+    assert named in fatal[1]
+    assert "monolayer of" not in proc.stdout, "the monolayer must never be laid again over survivors"
+    assert not (case / "2.4").exists()
+
+
+def test_lagrangian_from_another_write_is_refused(written, tmp_path):
+    """The parcels of 0.8 s under the output properties of 1.6 s: counts disagree -> FatalError."""
+    case = tmp_path / "mixed"
+    shutil.copytree(written, case)
+    shutil.rmtree(case / "1.6" / "lagrangian")
+    shutil.copytree(case / "0.8" / "lagrangian", case / "1.6" / "lagrangian")
+    foam("foamDictionary system/controlDict -entry endTime -set 2.4", case)
+    proc = foam("pimpleKinematicParcelFoam", case, check=False)
+    assert proc.returncode != 0
+    msg = proc.stdout.split("FOAM FATAL ERROR", 1)[1]
+    assert "expects" in msg and "lagrangian" in msg
+
+
+def test_intact_restart_reads_hazard(written, tmp_path):
+    case = tmp_path / "intact"
+    shutil.copytree(written, case)
+    foam("foamDictionary system/controlDict -entry endTime -set 2.4", case)
+    proc = foam("pimpleKinematicParcelFoam", case)
+    assert "with their hazard" in proc.stdout
+
+
+@pytest.fixture(scope="module")
+def meshed(tmp_path_factory):
+    ensure_built()
+    case = copy_case("laminarCouette", tmp_path_factory.mktemp("guards") / "base")
+    foam("blockMesh", case)
+    foam("foamDictionary system/controlDict -entry endTime -set 0.01", case)
+    set_entry(case, CLOUD, f"{RES}/monolayer/nParcels", "50")
+    return case
+
+
+DEP = "subModels/wallDepositionCoeffs"
+GUARDS = [
+    # (foamDictionary edit, text the FatalIOError must contain)
+    (f"-entry {RES}/patches -set '(lowerWall lowerWall)'", "listed twice"),
+    (f"-entry {RES}/releaseMod -add remove", "Unknown keyword 'releaseMod': did you mean 'releaseMode'"),
+    (f"-entry {RES}/maxReleaseProbabilty -add 0.1",
+     "Unknown keyword 'maxReleaseProbabilty': did you mean 'maxReleaseProbability'"),
+    (f"-entry {DEP}/redepost -add false", "Unknown keyword 'redepost': did you mean 'redeposit'"),
+    (f"-entry {RES}/monolayer/nParcel -add 5", "Unknown keyword 'nParcel': did you mean 'nParcels'"),
+    (f"-entry {DEP}/patches/upperWall/mu2 -add 0", "Unknown keyword 'mu2'"),
+    (f"-entry {RES}/seed -set 1.5", "whole number"),
+    (f"-entry {RES}/seed -set -1", "out of range"),
+    (f"-entry {RES}/maxReleaseProbability -set 1e16", "in (0, 1)"),
+    (f"-entry {RES}/adhesionSpread -set 1e16", "in [0, 10]"),
+    (f"-entry {RES}/faceHistoryInterval -set -1", "faceHistoryInterval"),
+    (f"-entry {DEP}/redeposit -set maybe", "expected true or false"),
+    (f"-entry {RES}/monolayer/diameter -set 0.005", "below the gap"),
+    (f"-entry {DEP}/patches/lowerWall -set '{{ type rebound; e 1; mu 0; }}'", "marked 'rebound'"),
+    (f"-entry {DEP}/patches/lowerWall -set '{{ type escape; }}'", "marked 'escape'"),
+]
+
+
+@pytest.mark.parametrize("edit,fragment", GUARDS, ids=[g[1][:40] for g in GUARDS])
+def test_library_refuses_what_would_corrupt_output(meshed, tmp_path, edit, fragment):
+    case = tmp_path / "v"
+    shutil.copytree(meshed, case)
+    foam(f"foamDictionary {CLOUD} {edit}", case)
+    proc = foam("pimpleKinematicParcelFoam", case, check=False)
+    assert proc.returncode != 0
+    assert re.search("FOAM FATAL (IO )?ERROR", proc.stdout)
+    assert fragment in proc.stdout, proc.stdout[-1500:]
+    assert "kinematicCloudProperties" in proc.stdout
+
+
+def test_diameter_above_first_cell_warns(meshed, tmp_path):
+    case = tmp_path / "big"
+    shutil.copytree(meshed, case)
+    set_entry(case, CLOUD, f"{RES}/monolayer/diameter", "2e-4")    # first cell 5e-5 m, gap 1e-3 m
+    proc = foam("pimpleKinematicParcelFoam", case)
+    assert "exceeds the first cell height" in proc.stdout
+
+
+def test_face_history_written(meshed, tmp_path):
+    """faceHistoryInterval: every deposit face's u*(t), columns in the order of <patch>_faces.dat."""
+    case = tmp_path / "hist"
+    shutil.copytree(meshed, case)
+    foam(f"foamDictionary {CLOUD} -entry {RES}/faceHistoryInterval -add 0.005", case)
+    foam("foamDictionary system/controlDict -entry endTime -set 0.05", case)
+    foam("pimpleKinematicParcelFoam", case)
+    out = case / "postProcessing/lagrangian/kinematicCloud/resuspension/0"
+    faces = np.loadtxt(out / "lowerWall_faces.dat")
+    hist = np.loadtxt(out / "lowerWall_uTau.dat")
+    assert faces.shape == (2, 5)                          # 2 wall faces: x y z area deposited
+    assert faces[:, 4].sum() == 50                        # the monolayer, by face
+    assert np.all(np.diff(faces[:, 0]) > 0)               # canonical order by x
+    assert hist.shape == (10, 3)                          # 10 records, time + 2 faces
+    np.testing.assert_allclose(np.diff(hist[:, 0]), 0.005, rtol=1e-6)
+    series = np.loadtxt(out / "lowerWall.dat")
+    # uniform Couette shear: the area mean of the series equals each face's u*
+    np.testing.assert_allclose(hist[:, 1], series[:, 1], rtol=1e-6)
