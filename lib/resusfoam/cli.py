@@ -2,7 +2,9 @@
 
 Thin layer: each sub-package registers its sub-commands through a ``register(subparsers)`` function
 (see ``resusfoam.zerod.cli``, ``resusfoam.grains.cli``, ``resusfoam.foam.cli``). Bad input raises
-:class:`resusfoam.errors.InputError`; it is printed as one line naming the option, exit code 2.
+:class:`resusfoam.errors.InputError`; it is printed as one line naming the option, exit code 2. The shared
+input rules, exit codes (2 bad input, 1 failed run, 130/143 interrupted) and ``--debug`` are in
+:mod:`resusfoam.inputs`.
 """
 from __future__ import annotations
 
@@ -11,7 +13,6 @@ import importlib
 import sys
 from typing import Sequence
 
-from .errors import InputError
 
 #: modules that provide ``register(subparsers)``; a module that is absent is skipped
 _COMMAND_MODULES = ("resusfoam.zerod.cli", "resusfoam.grains.cli", "resusfoam.foam.cli")
@@ -36,16 +37,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except InputError as exc:
-        print(f"resusfoam {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except FileNotFoundError as exc:
-        print(f"resusfoam {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+    from .inputs import run_command
+
+    return run_command(build_parser(), argv)
 
 
 if __name__ == "__main__":  # pragma: no cover

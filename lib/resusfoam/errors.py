@@ -10,6 +10,10 @@ class InputError(ValueError):
         super().__init__(f"{parameter}: {message}")
 
 
+class RunFailure(RuntimeError):
+    """A run failed (a solver step, a study point): exit code 1, one line, no traceback."""
+
+
 def require_positive(parameter: str, value: float, *, allow_zero: bool = False) -> float:
     """Return ``value`` as float, or raise :class:`InputError` naming ``parameter`` if not > 0 (>= 0 with allow_zero)."""
     v = float(value)
