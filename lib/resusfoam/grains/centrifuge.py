@@ -70,6 +70,15 @@ def contact_angle(grain_diameter: ArrayLike, bead_diameter: float, seat: Seat = 
     return float(out) if out.ndim == 0 else out
 
 
+def min_grain_diameter(bead_diameter: float, seat: Seat = "pocket") -> float:
+    """Smallest grain diameter (m) that rests on the seat: below it the grain passes between the beads
+    (sin(theta) > 1). ``row``: 0 (any grain rests on two beads in a row)."""
+    if seat not in SEATS:
+        raise InputError("seat", f"must be one of {', '.join(SEATS)}, got {seat!r}")
+    factor = 2.0 / math.sqrt(3.0) if seat == "pocket" else 1.0
+    return (factor - 1.0) * float(bead_diameter)
+
+
 def critical_acceleration_balance(theta: ArrayLike, rolling_friction: float = 0.0, adhesion_force: ArrayLike = 0.0,
                                   mass: ArrayLike = 1.0, g: float = STANDARD_GRAVITY) -> np.ndarray | float:
     """Critical centripetal acceleration v_c^2/r0 (m/s^2) from eqs. 14-16.

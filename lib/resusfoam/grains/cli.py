@@ -10,8 +10,9 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from ..errors import InputError, require_positive
+from ..inputs import atomic_write, check_size, csv_output, plot_output
 from .centrifuge import LEVEL_EQUATION, LEVELS, SEATS, STANDARD_GRAVITY, CentrifugeModel, RampProtocol, \
-    angular_velocity_ramp
+    angular_velocity_ramp, min_grain_diameter
 from .materials import GRAIN_MATERIALS, grain_material
 from .vibration import (DEFAULT_BETA, DEFAULT_GAMMA, DEFAULT_HAMAKER, DEFAULT_OMEGA0_ZERO, DEFAULT_SEPARATION,
                         DEFAULT_SURFACE_TENSION, REVIEW_ELASTIC_FREQUENCY, Bond, SteppedProtocol, VibrationModel,
@@ -58,10 +59,7 @@ def _fmt(x: float) -> str:
 
 
 def _write_csv(option: str, path: str, header: Sequence[str], rows: Sequence[Sequence[Any]]) -> None:
-    def write() -> None:
-        p = Path(path)
-        if str(p.parent) and not p.parent.exists():
-            p.parent.mkdir(parents=True, exist_ok=True)
+    def write(p: Path) -> None:
         with p.open("w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(header)
@@ -71,16 +69,41 @@ def _write_csv(option: str, path: str, header: Sequence[str], rows: Sequence[Seq
     _writing(option, path, write)
 
 
-def _writing(option: str, path: str, fn: Callable[[], Any]) -> None:
-    """Run the file-writing ``fn``; an OS error becomes an InputError naming ``option``."""
-    try:
-        fn()
-    except OSError as exc:
-        raise InputError(option, f"cannot write {path!r}: {exc.strerror or exc}") from None
+def _writing(option: str, path: str, fn: Callable[[Path], Any]) -> None:
+    """``fn(tmp)`` writes a temporary file, renamed onto ``path``; an OS error is an InputError naming ``option``."""
+    atomic_write(option, path, fn)
+
+
+#: bytes per (amplitude x run) result and per grain of one run; cap on the protocol's run loop (~minutes)
+_VIB_BYTES_PER_RUN = 64
+_VIB_BYTES_PER_GRAIN = 200
+MAX_VIBRATION_RUNS = 10_000_000
+
+
+def _check_vibration_sizes(args: argparse.Namespace) -> None:
+    cases = len(args.material) * len(args.diameters) * len(args.amplitudes)
+    if args.runs >= 1 and args.grains >= 1:
+        if cases * args.runs > MAX_VIBRATION_RUNS:
+            raise InputError("--runs", f"{args.runs} runs x {cases} material/diameter/amplitude cases = "
+                                       f"{cases * args.runs} runs, over the limit of {MAX_VIBRATION_RUNS}")
+        check_size("--runs", args.runs, _VIB_BYTES_PER_RUN, "runs", factor=cases)
+        check_size("--grains", args.grains, _VIB_BYTES_PER_GRAIN, "grains")
+
+
+def _check_seat_gap(model: CentrifugeModel, diameters: np.ndarray, seat: str, bead: float) -> None:
+    """A grain that fits through the gap between the seat's beads has no contact angle (arcsin > 1)."""
+    d_min = min_grain_diameter(bead, seat)
+    small = np.asarray(diameters)[np.asarray(diameters) <= d_min]
+    if small.size:
+        raise InputError("--diameters", f"grain diameter {float(small[0]):g} m fits through the gap of the "
+                                        f"{seat} seat of {bead:g} m beads (--bead-diameters); needs Dp > "
+                                        f"{d_min:.4g} m")
 
 
 # ------------------------------------------------------------------------------------------------ vibration
 def _run_vibration(args: argparse.Namespace) -> int:
+    csv_output("--out", args.out)
+    plot_output("--plot", args.plot)
     mats = _material_names("--material", args.material)
     diameters = _all_positive("--diameters", args.diameters)
     amplitudes = _all_positive("--amplitudes", args.amplitudes)
@@ -88,6 +111,7 @@ def _run_vibration(args: argparse.Namespace) -> int:
                                                args.separation, args.bead_diameter, args.contacts))
     protocol = _renamed(_VIB_OPTIONS, lambda: SteppedProtocol(args.f_start, args.f_step, args.step_time, args.f_max,
                                                               args.grains, args.runs, args.spread, args.seed))
+    _check_vibration_sizes(args)
     from .plotting import VibrationCurve
 
     curves: list[VibrationCurve] = []
@@ -134,7 +158,7 @@ def _run_vibration(args: argparse.Namespace) -> int:
     if args.plot:
         from .plotting import plot_vibration
 
-        _writing("--plot", args.plot, lambda: plot_vibration(curves, args.plot))
+        _writing("--plot", args.plot, lambda tmp: plot_vibration(curves, tmp))
         print(f"wrote {args.plot}")
     return 0
 
@@ -145,6 +169,11 @@ _DEFAULT_DIAMETERS = {"glass": np.arange(3.0, 8.01, 0.5) * 1e-3, "stainless-stee
 
 
 def _run_centrifuge(args: argparse.Namespace) -> int:
+    csv_output("--out", args.out)
+    csv_output("--ramp-out", args.ramp_out)
+    plot_output("--plot", args.plot)
+    if args.ramp_out and args.ramp_r0 is None:
+        raise InputError("--ramp-out", "needs --ramp-r0 (the grains' distances from the axis)")
     mats = _material_names("--material", args.material)
     beads = _all_positive("--bead-diameters", args.bead_diameters)
     r0 = require_positive("--r0", args.r0)
@@ -164,6 +193,7 @@ def _run_centrifuge(args: argparse.Namespace) -> int:
         for b in beads:
             model = _renamed(_CEN_OPTIONS, lambda: CentrifugeModel(mat, b, args.mu_r, args.delta_c,
                                                                    args.work_of_adhesion, args.seat, args.g))
+            _check_seat_gap(model, d, args.seat, float(b))
             models.append(model)
             dsets.append(d)
             theta = np.atleast_1d(model.theta(d))
@@ -209,7 +239,7 @@ def _run_centrifuge(args: argparse.Namespace) -> int:
     if args.plot:
         from .plotting import plot_centrifuge
 
-        _writing("--plot", args.plot, lambda: plot_centrifuge(models, dsets, args.plot))
+        _writing("--plot", args.plot, lambda tmp: plot_centrifuge(models, dsets, tmp))
         print(f"wrote {args.plot}")
     return 0
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from .. import physics
 from ..errors import InputError
+from ..inputs import atomic_write, check_output_points, check_size, csv_output, plot_output
 from ..curves import u_at_fraction
 from ..materials import PRESETS, Material, contact_radius_from_work, get_material, jkr_force_from_work
 from ..physics import Fluid
@@ -227,6 +228,8 @@ def _rnr_params(args: argparse.Namespace, lift: str) -> RnrParams:
             lever = float(text)
         except ValueError:
             raise InputError("--lever-ratio", f"must be a number or 'contact', got {args.lever_ratio!r}") from None
+        if not math.isfinite(lever):
+            raise InputError("--lever-ratio", f"must be a finite number or 'contact', got {args.lever_ratio!r}")
     return RnrParams(
         adhesion=args.rnr_adhesion,
         adhesion_spread=args.adhesion_spread,
@@ -237,16 +240,27 @@ def _rnr_params(args: argparse.Namespace, lift: str) -> RnrParams:
 
 
 def _writing(option: str, path: str, write: Any) -> None:
-    """Run ``write()``; an OS error (unwritable path, directory, ...) becomes an InputError on ``option``."""
-    try:
-        write()
-    except OSError as exc:
-        raise InputError(option, f"cannot write {path!r}: {exc.strerror or exc}") from None
+    """``write(tmp)`` to a temporary file, renamed onto ``path`` (no partial output); OS errors name ``option``."""
+    atomic_write(option, path, write)
+
+
+#: memory per particle of the KMC samplers (population, rates, detachment times, bins, temporaries) [bytes]
+KMC_BYTES_PER_PARTICLE = 200
+#: memory per output point (curves, rates on the grid, RnR quadrature over the adhesion) [bytes]
+BYTES_PER_OUTPUT_POINT = 2000
 
 
 def _check_output_points(args: argparse.Namespace) -> None:
-    if args.output_points < 2:
-        raise InputError("--output-points", f"must be >= 2, got {args.output_points}")
+    """Everything checkable before work: output paths and formats, sizes against memory."""
+    csv_output("--out", args.out)
+    plot_output("--plot", args.plot)
+    check_output_points("--output-points", args.output_points, BYTES_PER_OUTPUT_POINT)
+    if getattr(args, "particles", None) is not None:
+        if args.particles < 1:
+            raise InputError("--particles", f"must be >= 1, got {args.particles}")
+        check_size("--particles", args.particles, KMC_BYTES_PER_PARTICLE, "particles")
+    if getattr(args, "seed", None) is not None and args.seed < 0:
+        raise InputError("--seed", f"must be >= 0, got {args.seed}")
 
 
 def _x_axis(drive: Drive, time: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, str]:
@@ -268,11 +282,11 @@ def _cmd_kmc(args: argparse.Namespace) -> int:
     drive = drive_from_args(args)
     res = run_kmc(drive, material, params, fluid=fluid, particles=args.particles, seed=args.seed,
                   method=args.method, output_points=args.output_points)
-    _writing("--out", args.out, lambda: res.to_csv(args.out))
+    _writing("--out", args.out, res.to_csv)
     if args.plot:
         x, xl = _x_axis(drive, res.time, res.u_tau)
-        _writing("--plot", args.plot, lambda: plot_curves(
-            args.plot, [Curve(x, res.fraction_remaining, f"KMC ({args.method}, N={res.particles})")],
+        _writing("--plot", args.plot, lambda tmp: plot_curves(
+            tmp, [Curve(x, res.fraction_remaining, f"KMC ({args.method}, N={res.particles})")],
             xlabel=xl, ylabel="fraction remaining", title=_title(material, params.mechanism),
             vlines=_threshold_lines(material, fluid, params) if drive.is_nondecreasing() else (),
             note=_kmc_note(params)))
@@ -289,11 +303,11 @@ def _cmd_rnr(args: argparse.Namespace) -> int:
     params = _rnr_params(args, args.lift)
     drive = drive_from_args(args)
     res = run_rnr(drive, material, params, fluid=fluid, output_points=args.output_points)
-    _writing("--out", args.out, lambda: res.to_csv(args.out))
+    _writing("--out", args.out, res.to_csv)
     if args.plot:
         x, xl = _x_axis(drive, res.time, res.u_tau)
-        _writing("--plot", args.plot, lambda: plot_curves(
-            args.plot, [Curve(x, res.fraction_remaining, "Rock'n'Roll (quasi-static)")], xlabel=xl,
+        _writing("--plot", args.plot, lambda tmp: plot_curves(
+            tmp, [Curve(x, res.fraction_remaining, "Rock'n'Roll (quasi-static)")], xlabel=xl,
             ylabel="fraction remaining", title=f"{material.name}: Rock'n'Roll",
             note=f"adhesion {params.adhesion}, r/a {params.lever(material):.4g}, lift {params.lift}, "
                  f"rms/mean {params.aero_cv:g}"))
@@ -316,11 +330,11 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     if args.out:
         cols = {"time": k.time, "u_tau": k.u_tau, "fraction_remaining_kmc": k.fraction_remaining,
                 "fraction_remaining_rnr": r.fraction_remaining}
-        _writing("--out", args.out, lambda: write_columns_csv(args.out, cols))
+        _writing("--out", args.out, lambda tmp: write_columns_csv(tmp, cols))
     if args.plot:
         x, xl = _x_axis(drive, k.time, k.u_tau)
-        _writing("--plot", args.plot, lambda: plot_curves(
-            args.plot,
+        _writing("--plot", args.plot, lambda tmp: plot_curves(
+            tmp,
             [Curve(x, k.fraction_remaining, f"KMC eq. 6 ({args.method}, N={k.particles})"),
              Curve(x, r.fraction_remaining, "Rock'n'Roll (quasi-static)", "--")],
             xlabel=xl, ylabel="fraction remaining", title=f"{material.name}: KMC vs Rock'n'Roll",

@@ -6,7 +6,6 @@ arrays, :meth:`Drive.from_arrays`), linearly interpolated.
 """
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +15,10 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import InputError, require_positive
 
 __all__ = ["Drive"]
+
+#: a ramp shorter than a nanosecond or longer than ~30000 years is a typo in --ramp-rate
+MIN_RAMP_DURATION = 1e-9
+MAX_RAMP_DURATION = 1e12
 
 
 @dataclass(frozen=True)
@@ -39,10 +42,11 @@ class Drive:
         bad = np.nonzero(np.diff(t) <= 0.0)[0]
         if bad.size:
             i = int(bad[0])
-            raise InputError(p, f"time must be strictly increasing (row {i + 2}: {t[i + 1]!r} after {t[i]!r})")
+            raise InputError(p, f"time must be strictly increasing (point {i + 2} of {t.size}: {float(t[i + 1]):g} after "
+                                f"{float(t[i]):g})")
         if np.any(u < 0.0):
             i = int(np.nonzero(u < 0.0)[0][0])
-            raise InputError(p, f"u_tau must be >= 0 (row {i + 1}: {u[i]!r})")
+            raise InputError(p, f"u_tau must be >= 0 (point {i + 1} of {u.size}: {float(u[i]):g})")
         object.__setattr__(self, "time", t)
         object.__setattr__(self, "u_tau", u)
 
@@ -55,7 +59,12 @@ class Drive:
         umax = require_positive("--u-tau-max", u_tau_max)
         if umax <= u0:
             raise InputError("--u-tau-max", f"must be > --u-tau-start ({u0!r}), got {u_tau_max!r}")
-        return cls(np.array([0.0, (umax - u0) / a]), np.array([u0, umax]), source="--ramp-rate")
+        duration = (umax - u0) / a
+        if not (MIN_RAMP_DURATION <= duration <= MAX_RAMP_DURATION):
+            raise InputError("--ramp-rate", f"{ramp_rate:g} m/s2 from {u0:g} to {umax:g} m/s gives a ramp of "
+                                            f"{duration:g} s, outside [{MIN_RAMP_DURATION:g}, "
+                                            f"{MAX_RAMP_DURATION:g}] s")
+        return cls(np.array([0.0, duration]), np.array([u0, umax]), source="--ramp-rate")
 
     @classmethod
     def constant(cls, u_tau: float, duration: float) -> "Drive":
@@ -72,26 +81,12 @@ class Drive:
     @classmethod
     def from_csv(cls, path: str | Path, option: str = "--u-tau-series") -> "Drive":
         """Read a CSV with a header containing the columns ``time`` [s] and ``u_tau`` [m/s] (others ignored)."""
-        p = Path(path)
-        if not p.is_file():
-            raise InputError(option, f"no such file: {str(p)!r}")
-        with p.open(newline="") as fh:
-            rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
-        if not rows:
-            raise InputError(option, f"{p}: empty file (expected a header with columns time,u_tau)")
-        header = [h.strip() for h in rows[0]]
-        missing = [c for c in ("time", "u_tau") if c not in header]
-        if missing:
-            raise InputError(option, f"{p}: missing column(s) {', '.join(missing)} (header is {','.join(header)!r})")
-        it, iu = header.index("time"), header.index("u_tau")
-        t: list[float] = []
-        u: list[float] = []
-        for n, row in enumerate(rows[1:], start=2):
-            try:
-                t.append(float(row[it]))
-                u.append(float(row[iu]))
-            except (IndexError, ValueError):
-                raise InputError(option, f"{p}: line {n}: cannot read time,u_tau from {row!r}") from None
+        from ..inputs import read_numeric_csv
+
+        data = read_numeric_csv(option, path, ("time", "u_tau"), columns=())
+        if data["time"].size < 2:
+            raise InputError(option, f"{path}: needs at least 2 rows of time,u_tau, got {data['time'].size}")
+        t, u = data["time"], data["u_tau"]
         return cls(np.array(t), np.array(u), source=option)
 
     # ------------------------------------------------------------------ queries
