@@ -113,9 +113,9 @@ def test_compare_rejects_bad_csv_with_one_line_error(tmp_path, capsys):
 
     bad = tmp_path / "resuspension.csv"
     bad.write_text("time,u_star\n0,0\n")
-    with pytest.raises(InputError, match="missing columns"):
+    with pytest.raises(InputError, match=r"missing column\(s\) u_tau"):
         read_csv(bad)
     bad.write_text("time,u_tau,fraction_remaining\n0,0,1\n0.1,abc,1\n")
-    with pytest.raises(InputError, match="not a numeric"):
+    with pytest.raises(InputError, match="row 3: cannot read column u_tau"):
         read_csv(bad)
 

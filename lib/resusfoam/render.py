@@ -33,7 +33,10 @@ def render_deposit(case: str | Path, *, times: list[str] | None = None, field: s
     from .foam import case as fc
     from .foam.fields import SURFACE_FIELDS, _pyvista, default_patch, field_times, patch_at, reader, select_times
 
+    from .inputs import plot_output
+
     case = fc.check_case(case)
+    plot_output("--out", out or case / "deposit.png")
     if field not in SURFACE_FIELDS:
         raise InputError("--field", f"must be one of {', '.join(SURFACE_FIELDS)}, got {field!r}")
     patch = patch or default_patch(case)

@@ -70,7 +70,7 @@ def cloud_properties_path(case: Path, cloud: str = CLOUD_NAME) -> Path:
 def check_library(case: str | Path, cloud: str = CLOUD_NAME) -> Path:
     """Check the case loads libresusFoam and has a wallResuspension model; InputError naming what is missing."""
     p = check_case(case)
-    cd = (p / "system" / "controlDict").read_text()
+    cd = de.read_text(p / "system" / "controlDict", "system/controlDict")
     libs = de.parse_words(de.get_value(cd, "libs", where="system/controlDict"))
     if LIBRARY not in libs:
         raise InputError("CASE", f"{p}: libresusFoam is not configured: add  libs (\"{LIBRARY}\");  to "
@@ -90,8 +90,8 @@ def models(case: str | Path, cloud: str = CLOUD_NAME) -> list[ResuspensionModel]
     cp = cloud_properties_path(case, cloud)
     if not cp.is_file():
         return []
-    text = cp.read_text()
     where = f"constant/{cloud}Properties"
+    text = de.read_text(cp, where)
     out = []
     for name in de.list_entries(text, "cloudFunctions", where=where):
         base = f"cloudFunctions/{name}"
@@ -114,20 +114,20 @@ def fluid(case: str | Path):
     tp = case / "constant" / "transportProperties"
     if not tp.is_file():
         raise InputError("CASE", f"{case}: no constant/transportProperties")
-    t = tp.read_text()
+    t = de.read_text(tp, "constant/transportProperties")
     nu = de.parse_scalar(de.get_value(t, "nu"), "transportProperties/nu")
     rho = de.parse_scalar(de.get_value(t, "rhoInf"), "transportProperties/rhoInf")
     g = 9.81
     gp = case / "constant" / "g"
     if gp.is_file():
-        raw = de.get_value(gp.read_text(), "value")
+        raw = de.get_value(de.read_text(gp, "constant/g"), "value")
         if raw:
             g = math.sqrt(sum(float(x) ** 2 for x in de.parse_words(raw)))
     return Fluid(density=rho, kinematic_viscosity=nu, gravity=g)
 
 
 def particle_density(case: str | Path, cloud: str = CLOUD_NAME) -> float:
-    t = cloud_properties_path(Path(case), cloud).read_text()
+    t = de.read_text(cloud_properties_path(Path(case), cloud), f"constant/{cloud}Properties")
     return de.parse_scalar(de.get_value(t, "constantProperties/rho0"), "constantProperties/rho0")
 
 
@@ -163,7 +163,8 @@ def kmc_params(model: ResuspensionModel):
 
 
 def control_value(case: str | Path, key: str) -> str | None:
-    return de.get_value((Path(case) / "system" / "controlDict").read_text(), key, where="system/controlDict")
+    return de.get_value(de.read_text(Path(case) / "system" / "controlDict", "system/controlDict"), key,
+                        where="system/controlDict")
 
 
 def time_dirs(case: str | Path) -> list[tuple[float, Path]]:

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
+from ..inputs import check_output, check_size, csv_output, foam_value, plot_output
 
 
 def _case(args: argparse.Namespace) -> Path:
@@ -21,6 +22,7 @@ def _case(args: argparse.Namespace) -> Path:
 def _collect(args: argparse.Namespace) -> int:
     from .collect import collect_case
 
+    csv_output("--out", args.out)
     path = collect_case(_case(args), patch=args.patch, out=args.out)
     print(f"wrote {path}")
     return 0
@@ -29,6 +31,8 @@ def _collect(args: argparse.Namespace) -> int:
 def _ramp(args: argparse.Namespace) -> int:
     from .ramp import apply_ramp
 
+    if args.direction and not any(args.direction):
+        raise InputError("--direction", "must not be the zero vector")
     direction = tuple(args.direction) if args.direction else None
     r = apply_ramp(args.case, args.start, args.end, args.duration, patch=args.patch, hold=args.hold,
                    writes=args.writes, direction=direction)
@@ -47,7 +51,11 @@ def _set(args: argparse.Namespace) -> int:
                              "system/controlDict:endTime=5")
         lhs, value = item.split("=", 1)
         file, entry = lhs.split(":", 1)
-        edit_file(case / file, [("value", entry, value)])
+        if not file.strip() or not entry.strip("/ "):
+            raise InputError("ASSIGNMENT", f"{item!r}: empty FILE or ENTRY (expected FILE:ENTRY=VALUE, e.g. "
+                             "system/controlDict:endTime=5)")
+        value = foam_value(f"{file}:{entry}", value)
+        edit_file(case / file, [("value", entry, value)], where=file)
         print(f"{case / file}: {entry} {value}")
     return 0
 
@@ -55,18 +63,32 @@ def _set(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace) -> int:
     from .run import RunError, run_case
 
+    if args.spin_up is not None and args.spin_up < 0:
+        raise InputError("--spin-up", f"must be >= 0 s, got {args.spin_up:g}")
     try:
         times = run_case(args.case, np=args.np, spin_up=args.spin_up, progress=not args.quiet)
     except RunError as exc:
         print(f"resusfoam run: error: {exc}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print(f"resusfoam run: interrupted: every solver process of {args.case} was stopped; run the same "
+              "command again to continue from the latest write time", file=sys.stderr)
+        raise
     print(", ".join(f"{k} {v:.1f} s" for k, v in times.items()))
     return 0
 
 
 def _compare(args: argparse.Namespace) -> int:
-    from .compare import compare_case, summary
+    from .compare import KMC_BYTES_PER_PARTICLE, compare_case, summary
 
+    csv_output("--out", args.out)
+    plot_output("--plot", args.plot)
+    if args.particles is not None:
+        if args.particles < 1:
+            raise InputError("--particles", f"must be >= 1, got {args.particles}")
+        check_size("--particles", args.particles, KMC_BYTES_PER_PARTICLE, "particles")
+    if args.seed < 0:
+        raise InputError("--seed", f"must be >= 0, got {args.seed}")
     cmp = compare_case(args.case, patch=args.patch, csv=args.csv, model=args.model, particles=args.particles,
                        seed=args.seed, out_csv=args.out, out_png=args.plot or "default", rnr=not args.no_rnr)
     print(summary(cmp))
@@ -86,6 +108,7 @@ def _study(args: argparse.Namespace) -> int:
 def _render(args: argparse.Namespace) -> int:
     from ..render import render_deposit
 
+    plot_output("--out", args.out)
     path = render_deposit(args.case, times=args.time, field=args.field, out=args.out, patch=args.patch)
     print(f"wrote {path}")
     return 0
@@ -94,6 +117,7 @@ def _render(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from .export import export_case
 
+    check_output("--out", args.out, directory=True)
     paths = export_case(args.case, times=args.time, formats=args.format, out_dir=args.out, patch=args.patch)
     for p in paths:
         print(f"wrote {p}")

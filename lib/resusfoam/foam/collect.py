@@ -113,11 +113,13 @@ def collect(case: str | Path, cloud: str | None = None, model: str | None = None
 
 def write_csv(series: TimeSeries, path: str | Path) -> Path:
     """Write one patch's series as CSV with header ``time,u_tau,fraction_remaining,...`` (SI units)."""
+    from ..inputs import atomic_write
+
     path = Path(path)
     table = np.column_stack([series[c] for c in CSV_COLUMNS])
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS), comments="", fmt="%.10g")
-    tmp.replace(path)  # never leaves a half-written result
+    # never leaves a half-written result
+    atomic_write("--out", path, lambda tmp: np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS),
+                                                       comments="", fmt="%.10g"))
     return path
 
 

@@ -56,22 +56,20 @@ class Comparison:
         return u_at_fraction(self.u_tau, getattr(self, f"fraction_{which}"), level)
 
 
-def read_csv(path: str | Path) -> dict[str, np.ndarray]:
+#: memory per KMC particle [bytes] (see resusfoam.zerod.cli)
+KMC_BYTES_PER_PARTICLE = 200
+
+
+def read_csv(path: str | Path, option: str = "CASE") -> dict[str, np.ndarray]:
+    """A CFD time series (``resusfoam collect``'s resuspension.csv); errors name ``option``, the file and the row."""
+    from ..inputs import input_file, read_numeric_csv
+
     p = Path(path)
-    if not p.is_file():
+    if option == "CASE" and not p.exists():
         raise InputError("CASE", f"{p} not found (run the case and `resusfoam collect` first)")
-    with open(p) as fh:
-        header = fh.readline().strip().split(",")
-    missing = [c for c in ("time", "u_tau", "fraction_remaining") if c not in header]
-    if missing:
-        raise InputError("CASE", f"{p}: missing columns {missing} (expected header time,u_tau,fraction_remaining,...)")
-    try:
-        data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2)
-    except ValueError as exc:
-        raise InputError("CASE", f"{p}: not a numeric CSV table ({exc})") from None
-    if data.shape[1] != len(header):
-        raise InputError("CASE", f"{p}: {data.shape[1]} columns per row, header names {len(header)}")
-    return {h: data[:, i] for i, h in enumerate(header)}
+    input_file(option, p)
+    return read_numeric_csv(option, p, ("time", "u_tau", "fraction_remaining"),
+                            finite_columns=("time", "u_tau", "fraction_remaining", "deposited"))
 
 
 def pick_model(case: Path, patch: str | None, model: str | None = None) -> fc.ResuspensionModel:
@@ -99,7 +97,13 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
 
     case = fc.check_library(case)
     m = pick_model(case, patch, model)
-    data = read_csv(csv or case / "resuspension.csv")
+    from ..inputs import atomic_write, check_size
+
+    if particles is not None:
+        if int(particles) < 1:
+            raise InputError("--particles", f"must be >= 1, got {particles!r}")
+        check_size("--particles", int(particles), KMC_BYTES_PER_PARTICLE, "particles")
+    data = read_csv(csv or case / "resuspension.csv", "--csv" if csv else "CASE")
     t, u, f = data["time"], data["u_tau"], data["fraction_remaining"]
     n_cfd = int(round(float(data["deposited"][-1]))) if "deposited" in data else 0
     if t.size < 2:
@@ -114,7 +118,8 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
     tt = np.concatenate([[t[0] - dt0], t])
     uu = np.concatenate([[u[0]], u])
     drive = Drive.from_arrays(tt, uu, source=f"{case}/resuspension.csv")
-    n_kmc = int(particles) if particles else max(20 * n_cfd, 20000)
+    n_kmc = int(particles) if particles is not None else max(20 * n_cfd, 20000)
+    check_size("--particles", n_kmc, KMC_BYTES_PER_PARTICLE, "particles (default: 20 x CFD parcels)")
     k = run_kmc(drive, mat, params, fluid=fluid, particles=n_kmc, seed=seed, output_times=t)
     fk = k.fraction_remaining
     if rnr:
@@ -130,14 +135,13 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
     z = (f - fk) / sigma
     cmp = Comparison(t, u, f, fk, fr, sigma, z, n_cfd, n_kmc, m.name, mat)
     out_csv = Path(out_csv) if out_csv else case / "compare.csv"
-    tmp = out_csv.with_name(out_csv.name + ".tmp")
-    np.savetxt(tmp, np.column_stack([t, u, f, fk, fr, sigma, z]), delimiter=",", header=",".join(CSV_COLUMNS),
-               comments="", fmt="%.8g")
-    tmp.replace(out_csv)
+    table = np.column_stack([t, u, f, fk, fr, sigma, z])
+    atomic_write("--out", out_csv, lambda tmp: np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS),
+                                                          comments="", fmt="%.8g"))
     if out_png:
         png = case / "resuspension.png" if out_png == "default" else Path(out_png)
-        plot_comparison(cmp, png, title or f"{case.resolve().name}: {m.name} ({m.word('mechanism', 'rolling')}, "
-                                           f"aeroNoise {m.word('aeroNoise', 'none')})")
+        atomic_write("--plot", png, lambda tmp: plot_comparison(cmp, tmp, title or f"{case.resolve().name}: {m.name} ({m.word('mechanism', 'rolling')}, "
+                                           f"aeroNoise {m.word('aeroNoise', 'none')})"))
     return cmp
 
 

@@ -239,26 +239,34 @@ def _insert(text: str, parts: list[str], entry_text: str, where: str) -> str:
     return before + block + _indent_of(text, parent.key_start) + text[close:]
 
 
+def read_text(path: str | Path, where: str | None = None) -> str:
+    """A dictionary file as text (UTF-8, BOM allowed); missing, directory, binary: InputError naming ``where``."""
+    from ..inputs import read_text as _read
+
+    return _read(where or str(path), path)
+
+
 def read_value(path: str | Path, entry: str) -> str | None:
     """Raw value text of ``entry`` in the file ``path`` (None if absent)."""
     p = Path(path)
-    return get_value(p.read_text(), entry, where=str(p))
+    return get_value(read_text(p), entry, where=str(p))
 
 
-def edit_file(path: str | Path, edits: list[tuple[str, str, str]]) -> bool:
-    """Apply edits [(kind 'value'|'block', entry path, text)] to a file atomically; True if it changed."""
+def edit_file(path: str | Path, edits: list[tuple[str, str, str]], where: str | None = None) -> bool:
+    """Apply edits [(kind 'value'|'block', entry path, text)] to a file atomically; True if it changed.
+
+    ``where`` names the file in errors (default: its path)."""
+    from ..inputs import atomic_write
+
     p = Path(path)
-    if not p.is_file():
-        raise InputError(str(p), "file not found")
-    old = p.read_text()
+    w = where or str(p)
+    old = read_text(p, w)
     new = old
     for kind, entry, text in edits:
-        new = set_value(new, entry, text, where=str(p)) if kind == "value" else set_block(new, entry, text, where=str(p))
+        new = set_value(new, entry, text, where=w) if kind == "value" else set_block(new, entry, text, where=w)
     if new == old:
         return False
-    tmp = p.with_name(p.name + ".resusfoam.tmp")
-    tmp.write_text(new)
-    tmp.replace(p)
+    atomic_write(w, p, lambda tmp: tmp.write_text(new))
     return True
 
 

@@ -37,12 +37,21 @@ def _to_meshio(poly, fields):
 
 def export_case(case: str | Path, *, times: list[str] | None = None, formats: list[str] = ("vtu", "xdmf"),
                 out_dir: str | Path | None = None, patch: str | None = None) -> list[Path]:
+    from ..inputs import check_output
+
     case = fc.check_case(case)
+    check_output("--out", out_dir or case / "export", directory=True)
+    for fmt in formats:
+        if fmt not in ("vtu", "xdmf"):
+            raise InputError("--format", f"must be vtu or xdmf, got {fmt!r}")
     patch = patch or default_patch(case)
     r = reader(case, patch)
     sel = select_times(field_times(r, SURFACE_FIELDS[0], case), times, default_n=None)
     out = Path(out_dir) if out_dir else case / "export"
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError("--out", f"cannot create directory {out}: {exc.strerror or exc}") from None
     paths = []
     for t in sel:
         poly = patch_at(r, patch, t)

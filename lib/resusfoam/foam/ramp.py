@@ -30,6 +30,12 @@ class Ramp:
     direction: tuple[float, float, float] = (1.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
+        import math
+
+        for name, v in (("--start", self.start), ("--end", self.end), ("--duration", self.duration),
+                        ("--hold", self.hold), *(("--direction", c) for c in self.direction)):
+            if not math.isfinite(float(v)):
+                raise InputError(name, f"must be a finite number, got {v!r}")
         if not self.duration > 0:
             raise InputError("--duration", f"must be > 0 s, got {self.duration!r}")
         if self.start < 0:
@@ -76,7 +82,7 @@ def read_ramp(case: str | Path, patch: str = "inlet") -> Ramp | None:
     u = Path(case) / "0" / "U"
     if not u.is_file():
         return None
-    raw = de.get_value(u.read_text(), f"boundaryField/{patch}/uniformValue", where="0/U")
+    raw = de.get_value(de.read_text(u, "0/U"), f"boundaryField/{patch}/uniformValue", where="0/U")
     if raw is None or not raw.strip().startswith("table"):
         return None
     nums = [float(x) for x in de.parse_words(raw.strip()[len("table"):])]
@@ -112,12 +118,14 @@ def apply_ramp(case: str | Path, start: float, end: float, duration: float, *, p
                hold: float = 0.0, writes: int = 5, direction: tuple[float, float, float] | None = None) -> Ramp:
     """Write the ramp into ``case`` (0/U and system/controlDict); returns the :class:`Ramp`."""
     case = check_case(case)
+    r0 = Ramp(float(start), float(end), float(duration), float(hold), tuple(direction or (1.0, 0.0, 0.0)))
+    del r0  # checks the numbers before any file is read
     if int(writes) < 1:
         raise InputError("--writes", f"must be >= 1, got {writes!r}")
     ufile = case / "0" / "U"
     if not ufile.is_file():
         raise InputError("CASE", f"{case}: no 0/U")
-    text = ufile.read_text()
+    text = de.read_text(ufile, "0/U")
     entry = de.find_entry(text, f"boundaryField/{patch}", where="0/U")
     if entry is None or not entry.is_dict:
         names = de.list_entries(text, "boundaryField", where="0/U")
@@ -136,7 +144,7 @@ def apply_ramp(case: str | Path, start: float, end: float, duration: float, *, p
     cd = case / "system" / "controlDict"
     edits = [("value", "endTime", _fmt(r.end_time)),
              ("value", "writeInterval", _fmt(r.duration / int(writes)))]
-    ctext = cd.read_text()
+    ctext = de.read_text(cd, "system/controlDict")
     wc = (de.get_value(ctext, "writeControl") or "").strip()
     if wc not in ("runTime", "adjustableRunTime", "adjustable"):
         adjust = (de.get_value(ctext, "adjustTimeStep") or "no").strip() in ("yes", "on", "true")
