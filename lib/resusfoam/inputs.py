@@ -285,11 +285,11 @@ def check_output(option: str, path: str | os.PathLike[str] | None, suffixes: Seq
         if p.exists() and not p.is_dir():
             raise InputError(option, f"{p} exists and is not a directory (an output directory is expected)")
     else:
+        if p.is_dir():
+            raise InputError(option, f"{p} is a directory, expected a file name")
         if suffixes is not None and p.suffix.lower() not in suffixes:
             got = f"extension {p.suffix!r}" if p.suffix else "no extension"
             raise InputError(option, f"{p}: {got}, expected {', '.join(suffixes)}")
-        if p.is_dir():
-            raise InputError(option, f"{p} is a directory, expected a file name")
     anc = p if directory and p.exists() else p.parent
     while not anc.exists():
         anc = anc.parent

@@ -24,9 +24,13 @@ rho0), ``roughness_factor`` (f_r), ``frequency`` (k [Hz]), ``mechanism``, ``lift
 ``system/blockMeshDict`` for a mesh level). An unknown name is an error naming it.
 
 Each point lives in ``<directory>/points/<NNN>_<slug>/`` with ``point.json`` (parameters, status
-``running|done|failed``, error, timings, results), written atomically. A finished point is never redone; a point
-found ``running`` (the study was interrupted) is cloned afresh and rerun; a failed point is recorded and the
-others go on (``--retry-failed`` reruns it). ``<directory>/results.csv`` (rewritten atomically after every point)
+``pending|running|done|failed|interrupted``, error, timings, results), written atomically, and, while it runs,
+``lock.json`` (the study's pid and start time, and every solver process group it started). A finished point is
+never redone; a point found ``running`` or ``interrupted`` is cloned afresh and rerun, but only after its lock
+shows that no earlier study still runs it and that no solver group of it is alive (those are stopped first);
+a failed point is recorded and the others go on (``--retry-failed`` reruns it). Status is written in one place
+(point.json, then results.csv from the same state), so the two never disagree. ``<directory>/results.csv``
+(rewritten atomically at every status change)
 has one row per point: parameters, status, u* at 10/50/90 % removal for the CFD and the 0D KMC, final fraction,
 max |z| of CFD - KMC, wall time. Summary plots: ``curves.png`` (fraction vs u*, all points) and ``u50.png``.
 """
@@ -98,13 +102,58 @@ def _check_param(name: str, where: str) -> None:
                             " or \"FILE:ENTRY\")")
 
 
+_INT_KEYS = ("seed", "n_parcels")
+_WORD_KEYS = ("material", "mechanism", "lift", "aero_noise", "patch")
+
+
+def _check_value(name: str, value: Any, where: str) -> None:
+    """A spec value: finite numbers, integers where the library reads a label, non-empty words and entries."""
+    import math
+
+    from .inputs import foam_value
+
+    if isinstance(value, bool):
+        raise InputError(where, f"expected a number or a word, got {value!r}")
+    if name in _INT_KEYS:
+        if not isinstance(value, int):
+            raise InputError(where, f"must be an integer, got {value!r}")
+        if value < 0:
+            raise InputError(where, f"must be >= 0, got {value!r}")
+        return
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise InputError(where, f"must be a finite number, got {value!r}")
+        return
+    if isinstance(value, int):
+        return
+    if name in RAMP_KEYS:
+        raise InputError(where, f"must be a number, got {value!r}")
+    if isinstance(value, str):
+        foam_value(where, value)
+        return
+    if name in _WORD_KEYS or ":" not in name:
+        raise InputError(where, f"expected a number or a word, got {value!r}")
+    if isinstance(value, list):
+        for v in value:
+            _check_value(name, v, where)
+        return
+    raise InputError(where, f"expected a number, a word or a list, got {value!r}")
+
+
 def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None = None) -> Study:
     """Read and check a study spec; every error names the spec entry."""
+    from .inputs import read_text
+
     p = Path(path)
-    if not p.is_file():
-        raise InputError("SPEC", f"{p}: no such file")
-    text = p.read_text()
-    if p.suffix in (".yaml", ".yml"):
+    text = read_text("SPEC", p)
+    if not text.strip():
+        raise InputError("SPEC", f"{p}: empty file (a study spec needs at least 'base' and a [ramp])")
+    if p.suffix.lower() == ".json":
+        try:
+            spec = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise InputError("SPEC", f"{p}: not valid JSON: {exc}") from None
+    elif p.suffix in (".yaml", ".yml"):
         try:
             import yaml  # type: ignore
         except ImportError:
@@ -120,6 +169,8 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
             spec = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise InputError("SPEC", f"{p}: {exc}") from None
+    if not isinstance(spec, dict):
+        raise InputError("SPEC", f"{p}: expected a table of keys (base, ramp, grid, ...), got {type(spec).__name__}")
     known = {"base", "directory", "np", "jobs", "ramp", "set", "grid", "points"}
     for k in spec:
         if k not in known:
@@ -145,9 +196,11 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
     for k in ramp:
         if k not in RAMP_KEYS + ("patch",):
             raise InputError(f"spec: ramp.{k}", f"unknown key (known: {', '.join(RAMP_KEYS)}, patch)")
+        _check_value(k, ramp[k], f"spec: ramp.{k}")
     fixed = dict(spec.get("set", {}))
     for k in fixed:
         _check_param(k, f"spec: set.{k}")
+        _check_value(k, fixed[k], f"spec: set.{k}")
     if "grid" in spec and "points" in spec:
         raise InputError("spec: grid", "give either [grid] or [[points]], not both")
     points: list[dict[str, Any]] = []
@@ -158,6 +211,8 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
             _check_param(k, f"spec: grid.{k}")
             if not isinstance(grid[k], list) or not grid[k]:
                 raise InputError(f"spec: grid.{k}", "must be a non-empty list")
+            for j, v in enumerate(grid[k]):
+                _check_value(k, v, f"spec: grid.{k}[{j}]")
         for combo in itertools.product(*(grid[k] for k in names)):
             points.append(dict(zip(names, combo)))
     elif "points" in spec:
@@ -166,6 +221,7 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
                 raise InputError(f"spec: points[{i}]", "must be a table")
             for k in pt:
                 _check_param(k, f"spec: points[{i}].{k}")
+                _check_value(k, pt[k], f"spec: points[{i}].{k}")
             points.append(dict(pt))
     else:
         points = [{}]
@@ -247,7 +303,8 @@ def apply_point(case: Path, study: Study, pt: dict[str, Any]) -> None:
 _STOP = threading.Event()
 
 
-def _run_point(study: Study, i: int, pt: dict[str, Any], pdir: Path, state: dict[str, Any]) -> dict[str, Any]:
+def _run_point(study: Study, i: int, pt: dict[str, Any], pdir: Path, state: dict[str, Any],
+               on_spawn=None) -> dict[str, Any]:
     from .foam.collect import collect_case
     from .foam.compare import compare_case
     from .foam.run import run_case
@@ -257,7 +314,7 @@ def _run_point(study: Study, i: int, pt: dict[str, Any], pdir: Path, state: dict
     try:
         _clone(study.base, case)
         apply_point(case, study, pt)
-        timings = run_case(case, np=study.np, progress=False)
+        timings = run_case(case, np=study.np, progress=False, on_spawn=on_spawn)
         collect_case(case)
         cmp = compare_case(case, out_png=case / "resuspension.png")
         res = {
@@ -272,7 +329,6 @@ def _run_point(study: Study, i: int, pt: dict[str, Any], pdir: Path, state: dict
         if _STOP.is_set() or isinstance(exc, KeyboardInterrupt):
             raise  # interrupted: the point stays 'running' and is redone on resume
         state.update(status="failed", error=f"{type(exc).__name__}: {exc}", wall_time=time.monotonic() - t0)
-    _write_json(pdir / "point.json", state)
     return state
 
 
@@ -330,23 +386,152 @@ def _plots(study: Study, states: list[tuple[str, dict[str, Any]]]) -> None:
                     title=f"study {study.directory.name}")
 
 
+LOCK_NAME = "lock.json"
+
+
+def _start_time(pid: int) -> int | None:
+    from .foam.run import process_stat
+
+    st = process_stat(pid)
+    return None if st is None else st[2]
+
+
+def _pid_alive(pid: int, start: int | None) -> bool:
+    """``pid`` exists, is not a zombie, and (if ``start`` is given) started at ``start`` (not a reused pid)."""
+    from .foam.run import process_stat
+
+    st = process_stat(int(pid))
+    return st is not None and st[0] != "Z" and (start is None or st[2] == start)
+
+
+class PointLock:
+    """``<point>/lock.json``: the study process that runs the point and every process group it started.
+
+    Written before the point starts and after every solver start (atomically); removed once the point is
+    recorded and none of its groups is alive. A lock found by a later study is checked by :meth:`clear_stale`.
+    """
+
+    def __init__(self, pdir: Path) -> None:
+        self.path = pdir / LOCK_NAME
+        self.data: dict[str, Any] = {"study_pid": os.getpid(), "study_start": _start_time(os.getpid()),
+                                     "groups": []}
+        self._lock = threading.Lock()
+
+    def acquire(self) -> None:
+        _write_json(self.path, self.data)
+
+    def add(self, proc: Any) -> None:
+        with self._lock:
+            self.data["groups"].append({"pgid": proc.pid, "start": _start_time(proc.pid),
+                                        "cmd": " ".join(map(str, proc.args))[:200]})
+            _write_json(self.path, self.data)
+
+    def stop_groups(self) -> bool:
+        """Stop every recorded group still alive; True if none is left."""
+        return _stop_groups(self.data.get("groups", []))
+
+    def release(self) -> None:
+        if self.stop_groups():
+            self.path.unlink(missing_ok=True)
+
+    @staticmethod
+    def clear_stale(pdir: Path, slug: str, progress: bool = True) -> None:
+        """Before a point is redone: refuse if another live study owns it; stop solvers a dead one left."""
+        path = pdir / LOCK_NAME
+        if not path.is_file():
+            return
+        try:
+            data = json.loads(path.read_text())
+            owner, groups = int(data["study_pid"]), list(data.get("groups", []))
+        except (OSError, ValueError, KeyError, TypeError):
+            raise InputError("SPEC", f"point {slug}: unreadable lock file {path}; make sure no solver of it runs, "
+                                     "then delete the file") from None
+        if owner != os.getpid() and _pid_alive(owner, data.get("study_start")):
+            raise InputError("SPEC", f"point {slug} is being run by another study (pid {owner}, lock {path}); "
+                                     "stop that study first")
+        alive = [g for g in groups if _group_is_ours(g)]
+        if alive and progress:
+            print(f"study: point {slug}: stopping {len(alive)} solver process group(s) left by an earlier run "
+                  f"(pgid {', '.join(str(g['pgid']) for g in alive)})", file=sys.stderr, flush=True)
+        if not _stop_groups(groups):
+            from .errors import RunFailure
+
+            raise RunFailure(f"point {slug}: cannot stop the solver processes of an earlier run (lock {path})")
+        path.unlink(missing_ok=True)
+
+
+def _group_is_ours(g: dict[str, Any]) -> bool:
+    """The recorded process group still exists (and its leader's pid was not reused by another process)."""
+    from .foam.run import group_alive, process_stat
+
+    pgid = int(g["pgid"])
+    st = process_stat(pgid)
+    if st is not None and g.get("start") is not None and st[2] != g["start"]:
+        return False  # the pid is another process now: the recorded group ended (pgids are not reused while alive)
+    return group_alive(pgid)
+
+
+def _stop_groups(groups: list[dict[str, Any]]) -> bool:
+    from .foam.run import kill_group
+
+    ok = True
+    for g in groups:
+        if _group_is_ours(g):
+            ok = kill_group(int(g["pgid"])) and ok
+    return ok
+
+
+class _Book:
+    """The one place where point status is written: point.json first, then results.csv from the same states."""
+
+    def __init__(self, study: Study, slugs: list[str], states: dict[str, dict[str, Any]]) -> None:
+        self.study, self.slugs, self.states = study, slugs, states
+        self.lock = threading.RLock()
+
+    def record(self, slug: str, state: dict[str, Any], pdir: Path | None = None) -> None:
+        with self.lock:
+            self.states[slug] = state
+            if pdir is not None:
+                _write_json(pdir / "point.json", state)
+            self.write()
+
+    def write(self) -> list[dict[str, Any]]:
+        with self.lock:
+            return _results(self.study, [(s, self.states[s]) for s in self.slugs])[1]
+
+
 def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool = False, progress: bool = True,
               out: str | Path | None = None) -> StudyResult:
-    """Run (or resume) the study of ``spec``; returns counts and the results path."""
+    """Run (or resume) the study of ``spec``; returns counts and the results path.
+
+    Interrupted (Ctrl-C, SIGTERM through :mod:`resusfoam.inputs`): every solver process group is stopped, the
+    running points are recorded ``interrupted`` (point.json and results.csv), and the KeyboardInterrupt is
+    re-raised. A resumed study checks each point's lock file first (:class:`PointLock`).
+    """
+    from .foam import run as frun
+
     _STOP.clear()  # a previous interrupted call in this process must not stop this one
+    frun.reset()
     study = load_spec(spec, out=out, jobs=jobs)
     pts_dir = study.directory / "points"
+    slugs = [_slug(i, pt) for i, pt in enumerate(study.points)]
+    # before anything is written: no other study may be running these points, no old solver may be alive
+    for slug in slugs:
+        PointLock.clear_stale(pts_dir / slug, slug, progress)
     pts_dir.mkdir(parents=True, exist_ok=True)
     _write_json(study.directory / "spec.json", {"spec": str(study.spec_path), "base": str(study.base),
                                                "points": study.points})
-    slugs = [_slug(i, pt) for i, pt in enumerate(study.points)]
     states: dict[str, dict[str, Any]] = {}
+    book = _Book(study, slugs, states)
     todo = []
     res = StudyResult(study.directory, study.directory / "results.csv")
     for i, (slug, pt) in enumerate(zip(slugs, study.points)):
         pdir = pts_dir / slug
         pj = pdir / "point.json"
-        old = json.loads(pj.read_text()) if pj.is_file() else None
+        try:
+            old = json.loads(pj.read_text()) if pj.is_file() else None
+        except ValueError:
+            old = None  # damaged: the point is redone
         if old and old.get("status") == "done" and old.get("params") == pt:
             states[slug] = old
             res.skipped += 1
@@ -356,60 +541,79 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
             res.failed += 1
             continue
         pdir.mkdir(parents=True, exist_ok=True)
-        states[slug] = {"index": i, "params": pt, "status": "pending"}
+        st = {"index": i, "params": pt, "status": "pending"}
+        if old and old.get("status") in ("running", "interrupted"):
+            st["previous"] = old.get("status")
+        states[slug] = st
+        _write_json(pj, st)
         todo.append((i, slug, pt, pdir))
+    book.write()
 
-    lock = threading.Lock()
+    locks: dict[str, PointLock] = {}
 
     def job(i: int, slug: str, pt: dict[str, Any], pdir: Path) -> None:
         if _STOP.is_set():
             return
-        st = {"index": i, "params": pt, "status": "running", "started": time.time()}
-        _write_json(pdir / "point.json", st)
-        with lock:
-            states[slug] = st
-        st = _run_point(study, i, pt, pdir, st)
-        with lock:
-            states[slug] = st
+        lk = PointLock(pdir)
+        lk.acquire()
+        with book.lock:
+            locks[slug] = lk
+        st = {"index": i, "params": pt, "status": "running", "started": time.time(), "pid": os.getpid()}
+        book.record(slug, st, pdir)
+        st = _run_point(study, i, pt, pdir, dict(st), on_spawn=lk.add)
+        with book.lock:
+            book.record(slug, st, pdir)
+            lk.release()
+            locks.pop(slug, None)
             if st["status"] == "done":
                 res.done += 1
             else:
                 res.failed += 1
             res.point_time += float(st.get("wall_time", 0.0))
-            _results(study, [(s, states[s]) for s in slugs])
             if progress:
                 print(f"study: point {slug} {st['status']} in {st.get('wall_time', 0):.0f} s "
                       f"({res.done + res.skipped}/{len(slugs)} done, {res.failed} failed)", file=sys.stderr, flush=True)
 
-    _results(study, [(s, states[s]) for s in slugs])
     t0 = time.monotonic()
+    own_handler = threading.current_thread() is threading.main_thread() and \
+        signal.getsignal(signal.SIGTERM) in (signal.SIG_DFL, None)
     old_handler = signal.getsignal(signal.SIGTERM)
+    if own_handler:  # called from Python, not through the CLI (which turns SIGTERM into an Interrupted)
+        from .inputs import Interrupted
 
-    def on_term(signum, frame):  # noqa: ARG001
-        raise KeyboardInterrupt
+        def on_term(signum: int, frame: Any) -> None:  # noqa: ARG001
+            raise Interrupted(signum)
 
-    if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, on_term)
     pool = ThreadPoolExecutor(max_workers=study.jobs)
     try:
         futures = [pool.submit(job, *t) for t in todo]
         while not all(f.done() for f in futures):
-            time.sleep(0.2)
+            time.sleep(0.1)
         for f in futures:
             f.result()
-    except KeyboardInterrupt:
+    except BaseException as exc:
         _STOP.set()
-        from .foam.run import kill_all
-
-        kill_all()
+        frun.kill_all()
         pool.shutdown(wait=True, cancel_futures=True)
+        why = f"interrupted ({(exc.args or ('SIGINT',))[0]})" if isinstance(exc, KeyboardInterrupt) \
+            else f"stopped by {type(exc).__name__}: {exc}"
+        with book.lock:
+            for slug in slugs:
+                st = states[slug]
+                if st.get("status") == "running":
+                    pdir = pts_dir / slug
+                    book.record(slug, {**st, "status": "interrupted", "error": why}, pdir)
+                    lk = locks.pop(slug, None)
+                    if lk is not None:
+                        lk.release()
         raise
     finally:
         pool.shutdown(wait=True)
-        if threading.current_thread() is threading.main_thread():
+        if own_handler:
             signal.signal(signal.SIGTERM, old_handler)
     res.wall_time = time.monotonic() - t0
-    _, res.rows = _results(study, [(s, states[s]) for s in slugs])
+    res.rows = book.write()
     _plots(study, [(s, states[s]) for s in slugs])
     if progress and res.wall_time > 0 and res.point_time > 0:
         print(f"study: {len(todo)} points in {res.wall_time:.0f} s wall, {res.point_time:.0f} s summed "

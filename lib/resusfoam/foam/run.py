@@ -27,7 +27,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, RunFailure
 from . import dictedit as de
 from .case import check_library, control_value, time_dirs
 from .ramp import read_ramp
@@ -35,7 +35,7 @@ from .ramp import read_ramp
 _TIME_RE = re.compile(rb"^Time = ([-+0-9.eE]+)\s*$", re.M)
 
 
-class RunError(RuntimeError):
+class RunError(RunFailure):
     """An OpenFOAM step failed; the message holds the command, the exit code and the log's tail."""
 
 
@@ -111,31 +111,52 @@ class Progress:
 
 _RUNNING: set = set()
 _RUNNING_LOCK = threading.Lock()
+_STOPPING = threading.Event()
+#: seconds between SIGTERM to a process group and SIGKILL to what is left of it
+TERM_GRACE = 4.0
 
 
 def kill_all() -> None:
-    """Terminate every OpenFOAM process group started by run_step in this process (study interrupts)."""
+    """Stop every OpenFOAM process group started by run_step in this process and refuse new ones (interrupts).
+
+    :func:`reset` allows new steps again."""
+    _STOPPING.set()
     with _RUNNING_LOCK:
         procs = list(_RUNNING)
     for p in procs:
         _kill(p)
 
 
+def reset() -> None:
+    """Allow run_step to start processes again after :func:`kill_all`."""
+    _STOPPING.clear()
+
+
 def run_step(cmd: list[str], case: Path, log: str, *, env: dict[str, str], progress: Progress | None = None,
-             append: bool = True) -> float:
-    """Run one OpenFOAM command in ``case`` with output to ``case/log``; returns its wall time [s]."""
+             append: bool = True, on_spawn=None) -> float:
+    """Run one OpenFOAM command in ``case`` with output to ``case/log``; returns its wall time [s].
+
+    The command is the leader of a new session and process group (``mpirun`` and its ranks included), so that
+    an interrupt (KeyboardInterrupt, or SIGTERM turned into one by :mod:`resusfoam.inputs`) stops the whole group:
+    SIGTERM, :data:`TERM_GRACE` seconds, SIGKILL, then it is waited for. ``on_spawn(proc)`` is called as soon
+    as the process exists (``resusfoam study`` records the group in the point's lock file).
+    """
+    if _STOPPING.is_set():
+        raise RunError(f"{' '.join(cmd)} not started in {case}: interrupted")
     logp = case / log
     t_start = time.monotonic()
     with open(logp, "ab" if append else "wb") as fh:
         proc = subprocess.Popen(cmd, cwd=case, stdout=fh, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-        with _RUNNING_LOCK:
-            _RUNNING.add(proc)
         try:
+            with _RUNNING_LOCK:
+                _RUNNING.add(proc)
+            if on_spawn is not None:
+                on_spawn(proc)
             with open(logp, "rb") as rd:
                 rd.seek(0, os.SEEK_END)
                 pos = rd.tell()
                 while proc.poll() is None:
-                    time.sleep(0.5)
+                    time.sleep(0.2)
                     if progress is not None:
                         rd.seek(pos)
                         chunk = rd.read()
@@ -145,6 +166,7 @@ def run_step(cmd: list[str], case: Path, log: str, *, env: dict[str, str], progr
                             times = _TIME_RE.findall(chunk[: last + 1])
                             if times:
                                 progress.update(float(times[-1]))
+            _kill_group(proc.pid)  # what the leader left behind in its group (e.g. ranks of a failed mpirun)
         except BaseException:
             _kill(proc)
             raise
@@ -159,15 +181,76 @@ def run_step(cmd: list[str], case: Path, log: str, *, env: dict[str, str], progr
     return time.monotonic() - t_start
 
 
-def _kill(proc: subprocess.Popen) -> None:
+def group_alive(pgid: int) -> bool:
+    """True if a process of group ``pgid`` exists (zombies excluded)."""
     try:
-        os.killpg(proc.pid, signal.SIGTERM)
-        proc.wait(timeout=10)
-    except (ProcessLookupError, subprocess.TimeoutExpired):
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    # killpg(0) also succeeds for zombies: look for a live member
+    try:
+        for d in os.listdir("/proc"):
+            if d.isdigit():
+                st = process_stat(int(d))
+                if st is not None and st[1] == pgid and st[0] != "Z":
+                    return True
+        return False
+    except OSError:
+        return True
+
+
+def process_stat(pid: int) -> tuple[str, int, int] | None:
+    """(state, pgid, start time in clock ticks since boot) of ``pid`` from /proc, None if it does not exist."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            raw = fh.read()
+    except OSError:
+        return None
+    f = raw[raw.rfind(")") + 2:].split()
+    return f[0], int(f[2]), int(f[19])
+
+
+def _kill_group(pgid: int, grace: float = TERM_GRACE, leader: subprocess.Popen | None = None) -> None:
+    """SIGTERM group ``pgid``, wait up to ``grace`` s for it to go, SIGKILL what is left, reap the leader."""
+    def gone() -> bool:
+        if leader is not None:
+            leader.poll()
+        return not group_alive(pgid)
+
+    if gone():
+        return
+    try:
+        os.killpg(pgid, signal.SIGTERM)
+    except ProcessLookupError:
+        return
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < grace:
+        if gone():
+            return
+        time.sleep(0.05)
+    try:
+        os.killpg(pgid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 5.0 and not gone():
+        time.sleep(0.05)
+
+
+def kill_group(pgid: int, grace: float = TERM_GRACE) -> bool:
+    """Stop process group ``pgid`` (TERM, ``grace`` s, KILL); True if nothing of it is left."""
+    _kill_group(pgid, grace)
+    return not group_alive(pgid)
+
+
+def _kill(proc: subprocess.Popen) -> None:
+    _kill_group(proc.pid, leader=proc)
+    try:
+        proc.wait(timeout=5)
+    except subprocess.TimeoutExpired:
+        pass
 
 
 def find_spin_up(case: Path) -> float:
@@ -209,8 +292,10 @@ def _latest_time(case: Path, np_: int) -> float:
 
 
 def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, progress: bool = True,
-             reconstruct: bool = True) -> dict[str, float]:
-    """Run ``case`` as described in the module docstring; returns wall times per step [s]."""
+             reconstruct: bool = True, on_spawn=None) -> dict[str, float]:
+    """Run ``case`` as described in the module docstring; returns wall times per step [s].
+
+    ``on_spawn(proc)`` is called for every process started (see :func:`run_step`)."""
     case = check_library(case)
     if int(np) < 1:
         raise InputError("--np", f"must be >= 1, got {np!r}")
@@ -224,14 +309,15 @@ def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, pro
     if not (case / "constant" / "polyMesh").is_dir():
         if not (case / "system" / "blockMeshDict").is_file():
             raise InputError("CASE", f"{case}: no mesh (constant/polyMesh) and no system/blockMeshDict")
-        times["blockMesh"] = run_step(["blockMesh"], case, "log.blockMesh", env=env)
+        times["blockMesh"] = run_step(["blockMesh"], case, "log.blockMesh", env=env, on_spawn=on_spawn)
     par = np > 1
     if par:
         if _n_processors(case) != np:
             _set_decomposition(case, np)
             for d in case.glob("processor*"):
                 shutil.rmtree(d)
-            times["decomposePar"] = run_step(["decomposePar", "-force"], case, "log.decomposePar", env=env)
+            times["decomposePar"] = run_step(["decomposePar", "-force"], case, "log.decomposePar", env=env,
+                                             on_spawn=on_spawn)
 
     def cmd(a: str) -> list[str]:
         return ["mpirun", "-np", str(np), a, "-parallel"] if par else [a]
@@ -243,14 +329,15 @@ def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, pro
         try:
             de.edit_file(cd, [("value", "endTime", f"{hold:.10g}"), ("value", "writeInterval", f"{hold:.10g}")])
             times["spinUp"] = run_step(cmd("pimpleFoam"), case, "log.pimpleFoam", env=env,
-                                       progress=Progress(0.0, hold, "spin-up (pimpleFoam)", progress))
+                                       progress=Progress(0.0, hold, "spin-up (pimpleFoam)", progress), on_spawn=on_spawn)
         finally:
             tmp = cd.with_name(cd.name + ".resusfoam.tmp")
             tmp.write_text(original)
-            tmp.replace(cd)
+            tmp.replace(cd)  # also on an interrupt: the case's own endTime is always restored
     t_start = _latest_time(case, np)
     times[app] = run_step(cmd(app), case, f"log.{app}", env=env,
-                          progress=Progress(t_start, end_time, app, progress))
+                          progress=Progress(t_start, end_time, app, progress), on_spawn=on_spawn)
     if par and reconstruct:
-        times["reconstructPar"] = run_step(["reconstructPar", "-newTimes"], case, "log.reconstructPar", env=env)
+        times["reconstructPar"] = run_step(["reconstructPar", "-newTimes"], case, "log.reconstructPar", env=env,
+                                                 on_spawn=on_spawn)
     return times

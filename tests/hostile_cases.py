@@ -1,0 +1,235 @@
+"""Table of hostile but fair command-line inputs, shared by tests/test_hostile_inputs.py and
+scripts/hostile_inputs.py (which prints the before/after table of issue 10).
+
+Each case is ``(category, id, argv, names)``: ``argv`` uses placeholders filled by :func:`make_fixtures`
+(``{o}`` is a fresh, empty output directory per case), ``names`` are the strings the one-line error must contain
+(the option, the file or the keyword). ``names is None`` marks an input that must be *accepted* (exit 0).
+Every other case must exit 2, print no traceback, and leave ``{o}`` empty (no partial output).
+"""
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+G = ["--material", "glass72"]
+RAMP = ["--ramp-rate", "0.05", "--u-tau-max", "1.5"]
+KMC = ["kmc", *G, *RAMP, "--particles", "200", "--output-points", "20"]
+RNR = ["rnr", *G, *RAMP, "--output-points", "20"]
+CMP0 = ["compare-0d", *G, *RAMP, "--particles", "200", "--output-points", "20"]
+VIB = ["vibration", "--diameters", "2e-3", "--amplitudes", "1e-3", "2e-3", "--runs", "2", "--grains", "4"]
+CEN = ["centrifuge", "--material", "glass", "--diameters", "4e-3"]
+SEED_KEY = "constant/kinematicCloudProperties:cloudFunctions/resuspension/seed"
+
+#: (category, id, argv, names)
+CASES: list[tuple[str, str, list[str], list[str] | None]] = [
+    # ------------------------------------------------------------------ text files read as input
+    ("file", "kmc-series-binary", [*KMC[:1], *G, "--u-tau-series", "{bin}", "--out", "{o}/k.csv"], ["--u-tau-series", "bin.dat"]),
+    ("file", "rnr-series-binary", ["rnr", *G, "--u-tau-series", "{bin}", "--out", "{o}/r.csv"], ["--u-tau-series"]),
+    ("file", "compare-csv-binary", ["compare", "{case}", "--csv", "{bin}", "--out", "{o}/c.csv", "--plot", "{o}/c.png"], ["--csv"]),
+    ("file", "study-spec-binary", ["study", "{bin_toml}", "--out", "{o}/s"], ["SPEC", "bin.toml"]),
+    ("file", "study-spec-binary-json", ["study", "{bin_json}", "--out", "{o}/s"], ["SPEC", "bin.json"]),
+    ("file", "kmc-series-bom", ["kmc", *G, "--u-tau-series", "{bom}", "--particles", "200", "--output-points", "20",
+                                "--out", "{o}/k.csv"], None),
+    ("file", "kmc-series-directory", ["kmc", *G, "--u-tau-series", "{d}", "--out", "{o}/k.csv"], ["--u-tau-series", "directory"]),
+    ("file", "compare-csv-directory", ["compare", "{case}", "--csv", "{d}", "--out", "{o}/c.csv"], ["--csv", "directory"]),
+    ("file", "study-spec-directory", ["study", "{d}", "--out", "{o}/s"], ["SPEC", "directory"]),
+    ("file", "study-spec-empty-json", ["study", "{empty_json}", "--out", "{o}/s"], ["SPEC", "empty"]),
+    ("file", "study-spec-bad-toml", ["study", "{bad_toml}", "--out", "{o}/s"], ["SPEC", "bad.toml"]),
+    ("file", "kmc-series-missing", ["kmc", *G, "--u-tau-series", "{d}/nope.csv", "--out", "{o}/k.csv"], ["--u-tau-series", "nope.csv"]),
+    ("file", "kmc-series-text-cell", ["kmc", *G, "--u-tau-series", "{series_text}", "--out", "{o}/k.csv"], ["--u-tau-series", "row 3"]),
+    ("file", "compare0d-series-nan", ["compare-0d", *G, "--u-tau-series", "{series_nan}", "--out", "{o}/c.csv"], ["--u-tau-series", "row 3"]),
+    ("file", "rnr-series-short-row", ["rnr", *G, "--u-tau-series", "{series_short}", "--out", "{o}/r.csv"], ["--u-tau-series", "row 3"]),
+    ("file", "kmc-series-empty", ["kmc", *G, "--u-tau-series", "{empty_csv}", "--out", "{o}/k.csv"], ["--u-tau-series", "empty"]),
+    ("file", "compare-csv-nan", ["compare", "{case}", "--csv", "{csv_nan}", "--out", "{o}/c.csv"], ["--csv", "row 2"]),
+    ("file", "compare-csv-text", ["compare", "{case}", "--csv", "{csv_text}", "--out", "{o}/c.csv"], ["--csv", "row 3"]),
+    ("file", "set-binary-dictionary", ["set", "{case}", "system/garbage:endTime=1"], ["system/garbage"]),
+    ("file", "set-directory-as-file", ["set", "{case}", "system:endTime=1"], ["system", "directory"]),
+    ("file", "ramp-binary-0U", ["ramp", "{case_binU}", "--start", "1", "--end", "2", "--duration", "1"], ["0/U"]),
+    # ------------------------------------------------------------------ nan / inf where a finite number is meant
+    ("finite", "ramp-start-nan", ["ramp", "{case}", "--start", "nan", "--end", "5", "--duration", "1"], ["--start"]),
+    ("finite", "ramp-end-inf", ["ramp", "{case}", "--start", "1", "--end", "inf", "--duration", "1"], ["--end"]),
+    ("finite", "ramp-duration-nan", ["ramp", "{case}", "--start", "1", "--end", "2", "--duration", "nan"], ["--duration"]),
+    ("finite", "ramp-hold-inf", ["ramp", "{case}", "--start", "1", "--end", "2", "--duration", "1", "--hold", "inf"], ["--hold"]),
+    ("finite", "ramp-direction-nan", ["ramp", "{case}", "--start", "1", "--end", "2", "--duration", "1", "--direction", "nan", "0", "0"], ["--direction"]),
+    ("finite", "vibration-omega0-inf", [*VIB, "--omega0", "inf", "--out", "{o}/v.csv"], ["--omega0"]),
+    ("finite", "vibration-gamma-nan", [*VIB, "--gamma", "nan", "--out", "{o}/v.csv"], ["--gamma"]),
+    ("finite", "vibration-diameters-inf", ["vibration", "--diameters", "inf", "--out", "{o}/v.csv"], ["--diameters"]),
+    ("finite", "vibration-amplitudes-nan", ["vibration", "--amplitudes", "nan", "--out", "{o}/v.csv"], ["--amplitudes"]),
+    ("finite", "vibration-fmax-inf", [*VIB, "--f-max", "inf", "--out", "{o}/v.csv"], ["--f-max"]),
+    ("finite", "vibration-spread-nan", [*VIB, "--spread", "nan", "--out", "{o}/v.csv"], ["--spread"]),
+    ("finite", "kmc-ramp-rate-inf", ["kmc", *G, "--ramp-rate", "inf", "--u-tau-max", "1.5", "--out", "{o}/k.csv"], ["--ramp-rate"]),
+    ("finite", "kmc-u-tau-max-inf", ["kmc", *G, "--ramp-rate", "0.05", "--u-tau-max", "inf", "--out", "{o}/k.csv"], ["--u-tau-max"]),
+    ("finite", "kmc-u-tau-start-nan", [*KMC, "--u-tau-start", "nan", "--out", "{o}/k.csv"], ["--u-tau-start"]),
+    ("finite", "kmc-radius-nan", [*KMC, "--radius", "nan", "--out", "{o}/k.csv"], ["--radius"]),
+    ("finite", "kmc-frequency-inf", [*KMC, "--frequency", "inf", "--out", "{o}/k.csv"], ["--frequency"]),
+    ("finite", "kmc-aero-cv-nan", [*KMC, "--aero-cv", "nan", "--out", "{o}/k.csv"], ["--aero-cv"]),
+    ("finite", "kmc-adhesion-spread-inf", [*KMC, "--adhesion-spread", "inf", "--out", "{o}/k.csv"], ["--adhesion-spread"]),
+    ("finite", "kmc-fluid-density-nan", [*KMC, "--fluid-density", "nan", "--out", "{o}/k.csv"], ["--fluid-density"]),
+    ("finite", "kmc-viscosity-inf", [*KMC, "--kinematic-viscosity", "inf", "--out", "{o}/k.csv"], ["--kinematic-viscosity"]),
+    ("finite", "kmc-gravity-nan", [*KMC, "--gravity", "nan", "--out", "{o}/k.csv"], ["--gravity"]),
+    ("finite", "rnr-aero-cv-inf", [*RNR, "--aero-cv", "inf", "--out", "{o}/r.csv"], ["--aero-cv"]),
+    ("finite", "rnr-lever-ratio-nan", [*RNR, "--lever-ratio", "nan", "--out", "{o}/r.csv"], ["--lever-ratio"]),
+    ("finite", "rnr-lever-ratio-inf", [*RNR, "--lever-ratio", "inf", "--out", "{o}/r.csv"], ["--lever-ratio"]),
+    ("finite", "compare0d-friction-nan", [*CMP0, "--friction-coefficient", "nan", "--out", "{o}/c.csv"], ["--friction-coefficient"]),
+    ("finite", "compare0d-work-inf", ["compare-0d", "--radius", "20e-6", "--density", "2500", "--work-of-adhesion", "inf",
+                                      "--contact-radius", "1e-7", "--roughness-factor", "50", *RAMP, "--out", "{o}/c.csv"],
+     ["--work-of-adhesion"]),
+    ("finite", "centrifuge-r0-inf", [*CEN, "--r0", "inf", "--out", "{o}/c.csv"], ["--r0"]),
+    ("finite", "centrifuge-g-nan", [*CEN, "--g", "nan", "--out", "{o}/c.csv"], ["--g"]),
+    ("finite", "centrifuge-mu-r-inf", [*CEN, "--mu-r", "inf", "--out", "{o}/c.csv"], ["--mu-r"]),
+    ("finite", "centrifuge-diameters-nan", ["centrifuge", "--diameters", "nan", "--out", "{o}/c.csv"], ["--diameters"]),
+    ("finite", "centrifuge-ramp-r0-inf", [*CEN, "--ramp-r0", "inf", "--ramp-out", "{o}/r.csv"], ["--ramp-r0"]),
+    ("finite", "centrifuge-omega-max-inf", [*CEN, "--ramp-r0", "0.05", "--omega-max", "inf", "--ramp-out", "{o}/r.csv"], ["--omega-max"]),
+    ("finite", "run-spin-up-nan", ["run", "{case}", "--spin-up", "nan"], ["--spin-up"]),
+    # ------------------------------------------------------------------ sizes checked against memory before allocating
+    ("size", "kmc-particles-1e9", [*KMC[:-4], "--particles", "1000000000", "--output-points", "20", "--out", "{o}/k.csv"], ["--particles", "limit"]),
+    ("size", "kmc-particles-1e9-float-notation", [*KMC[:-4], "--particles", "1e9", "--out", "{o}/k.csv"], ["--particles", "limit"]),
+    ("size", "kmc-particles-1e20", [*KMC[:-4], "--particles", "100000000000000000000", "--out", "{o}/k.csv"], ["--particles", "limit"]),
+    ("size", "vibration-runs-1e9", [*VIB[:-4], "--runs", "1000000000", "--grains", "4", "--out", "{o}/v.csv"], ["--runs", "limit"]),
+    ("size", "vibration-grains-1e9", [*VIB[:-4], "--runs", "2", "--grains", "1000000000", "--out", "{o}/v.csv"], ["--grains", "limit"]),
+    ("size", "kmc-output-points-1e8", [*KMC[:-2], "--output-points", "100000000", "--out", "{o}/k.csv"], ["--output-points", "limit"]),
+    ("size", "rnr-output-points-1e9", [*RNR[:-2], "--output-points", "1000000000", "--out", "{o}/r.csv"], ["--output-points", "limit"]),
+    ("size", "compare0d-particles-1e10", [*CMP0[:-4], "--particles", "10000000000", "--output-points", "20", "--out", "{o}/c.csv"], ["--particles", "limit"]),
+    ("size", "compare0d-output-points-1e8", [*CMP0[:-2], "--output-points", "100000000", "--out", "{o}/c.csv"], ["--output-points", "limit"]),
+    ("size", "compare-particles-1e10", ["compare", "{case}", "--particles", "10000000000", "--out", "{o}/c.csv", "--plot", "{o}/c.png"], ["--particles", "limit"]),
+    # ------------------------------------------------------------------ outputs: format, place, existing files
+    ("output", "kmc-plot-xyz", [*KMC, "--out", "{o}/k.csv", "--plot", "{o}/k.xyz"], ["--plot", ".xyz"]),
+    ("output", "kmc-plot-no-extension", [*KMC, "--out", "{o}/k.csv", "--plot", "{o}/k"], ["--plot"]),
+    ("output", "kmc-out-png", [*KMC, "--out", "{o}/k.png"], ["--out", ".png"]),
+    ("output", "kmc-out-directory", [*KMC, "--out", "{o}"], ["--out", "directory"]),
+    ("output", "kmc-out-parent-is-file", [*KMC, "--out", "{blocker}/k.csv"], ["--out", "blocker"]),
+    ("output", "rnr-plot-xyz", [*RNR, "--out", "{o}/r.csv", "--plot", "{o}/r.xyz"], ["--plot"]),
+    ("output", "rnr-out-parent-is-file", [*RNR, "--out", "{blocker}/r.csv"], ["--out"]),
+    ("output", "compare0d-plot-xyz", [*CMP0, "--out", "{o}/c.csv", "--plot", "{o}/c.xyz"], ["--plot"]),
+    ("output", "vibration-plot-xyz", [*VIB, "--out", "{o}/v.csv", "--plot", "{o}/v.xyz"], ["--plot"]),
+    ("output", "vibration-out-directory", [*VIB, "--out", "{o}"], ["--out", "directory"]),
+    ("output", "centrifuge-plot-txt", [*CEN, "--out", "{o}/c.csv", "--plot", "{o}/c.txt"], ["--plot"]),
+    ("output", "centrifuge-ramp-out-png", [*CEN, "--ramp-r0", "0.05", "--out", "{o}/c.csv", "--ramp-out", "{o}/r.png"], ["--ramp-out"]),
+    ("output", "compare-plot-xyz", ["compare", "{case}", "--out", "{o}/c.csv", "--plot", "{o}/c.xyz"], ["--plot"]),
+    ("output", "compare-out-parent-is-file", ["compare", "{case}", "--out", "{blocker}/c.csv", "--plot", "{o}/c.png"], ["--out"]),
+    ("output", "compare-out-directory", ["compare", "{case}", "--out", "{o}", "--plot", "{o}/c.png"], ["--out", "directory"]),
+    ("output", "collect-out-parent-is-file", ["collect", "{case_run}", "--out", "{blocker}/r.csv"], ["--out"]),
+    ("output", "collect-out-xyz", ["collect", "{case_run}", "--out", "{o}/r.xyz"], ["--out"]),
+    ("output", "render-out-xyz", ["render", "{case}", "--out", "{o}/r.xyz"], ["--out"]),
+    ("output", "export-out-existing-file", ["export", "{case}", "--out", "{blocker}"], ["--out", "blocker"]),
+    # ------------------------------------------------------------------ values that would be silently wrong
+    ("value", "set-empty-value", ["set", "{case}", SEED_KEY + "="], [SEED_KEY.split(":")[1], "empty"]),
+    ("value", "set-blank-value", ["set", "{case}", SEED_KEY + "=  "], ["seed"]),
+    ("value", "set-value-with-semicolon", ["set", "{case}", "system/controlDict:endTime=5; writeNow"], ["endTime", ";"]),
+    ("value", "set-unbalanced-value", ["set", "{case}", "system/controlDict:endTime=(1 2"], ["endTime"]),
+    ("value", "set-empty-entry", ["set", "{case}", "system/controlDict:=5"], ["ASSIGNMENT"]),
+    ("value", "set-missing-file", ["set", "{case}", "system/nope:endTime=5"], ["system/nope"]),
+    ("value", "compare-particles-0", ["compare", "{case}", "--particles", "0", "--out", "{o}/c.csv", "--plot", "{o}/c.png"], ["--particles"]),
+    ("value", "compare-particles-negative", ["compare", "{case}", "--particles=-5", "--out", "{o}/c.csv", "--plot", "{o}/c.png"], ["--particles"]),
+    ("value", "compare-seed-negative", ["compare", "{case}", "--seed=-1", "--out", "{o}/c.csv", "--plot", "{o}/c.png"], ["--seed"]),
+    ("value", "centrifuge-grain-in-seat-gap", ["centrifuge", "--material", "glass", "--diameters", "1e-4",
+                                               "--bead-diameters", "1e-3", "--out", "{o}/c.csv"], ["--diameters"]),
+    ("value", "centrifuge-row-grain-tiny", ["centrifuge", "--material", "glass", "--seat", "row", "--diameters", "1e-9",
+                                            "--bead-diameters", "1e-3", "--mu-r", "0.1", "--out", "{o}/c.csv"], None),
+    ("value", "kmc-ramp-rate-huge", ["kmc", *G, "--ramp-rate", "1e300", "--u-tau-max", "1.5", "--out", "{o}/k.csv"], ["--ramp-rate"]),
+    ("value", "kmc-ramp-rate-tiny", ["kmc", *G, "--ramp-rate", "1e-320", "--u-tau-max", "1.5", "--out", "{o}/k.csv"], ["--ramp-rate"]),
+    ("value", "kmc-output-points-1", [*KMC[:-2], "--output-points", "1", "--out", "{o}/k.csv"], ["--output-points"]),
+    ("value", "kmc-seed-negative", [*KMC, "--seed=-3", "--out", "{o}/k.csv"], ["--seed"]),
+    ("value", "vibration-runs-0", [*VIB[:-4], "--runs", "0", "--grains", "4", "--out", "{o}/v.csv"], ["--runs"]),
+    ("value", "centrifuge-step-time-0", [*CEN, "--ramp-r0", "0.05", "--step-time", "0", "--ramp-out", "{o}/r.csv"], ["--step-time"]),
+    ("value", "ramp-writes-0", ["ramp", "{case}", "--start", "1", "--end", "2", "--duration", "1", "--writes", "0"], ["--writes"]),
+    ("value", "ramp-unknown-patch", ["ramp", "{case}", "--start", "1", "--end", "2", "--duration", "1", "--patch", "nosuch"], ["--patch"]),
+    ("value", "run-np-0", ["run", "{case}", "--np", "0"], ["--np"]),
+    ("value", "run-not-a-case", ["run", "{d}"], ["CASE"]),
+    ("value", "study-jobs-0", ["study", "{spec}", "--jobs", "0", "--out", "{o}/s"], ["--jobs"]),
+    ("value", "study-set-seed-empty", ["study", "{spec_seed_empty}", "--out", "{o}/s"], ["set.seed"]),
+    ("value", "study-grid-nan", ["study", "{spec_nan}", "--out", "{o}/s"], ["grid.duration"]),
+    ("value", "render-unknown-field", ["render", "{case}", "--field", "nosuch", "--out", "{o}/r.png"], ["--field"]),
+    ("value", "compare-unknown-model", ["compare", "{case}", "--model", "nosuch", "--out", "{o}/c.csv"], ["--model"]),
+    ("value", "collect-unknown-patch", ["collect", "{case_run}", "--patch", "nosuch", "--out", "{o}/r.csv"], ["--patch"]),
+]
+
+#: the reproductions of issue 10 ("Why"), by id
+REPRODUCTIONS = {
+    "kmc-series-binary", "compare-csv-binary", "study-spec-binary", "kmc-particles-1e9", "vibration-runs-1e9",
+    "kmc-plot-xyz", "export-out-existing-file", "ramp-start-nan", "centrifuge-grain-in-seat-gap",
+    "vibration-omega0-inf", "set-empty-value", "compare-particles-0", "kmc-output-points-1e8", "kmc-ramp-rate-inf",
+    "kmc-series-directory", "compare-out-parent-is-file", "kmc-series-bom", "study-spec-empty-json",
+}
+
+_CASE_FILES = ("0", "constant", "system")
+
+
+def _copy_case(dst: Path) -> Path:
+    src = ROOT / "cases" / "channelRANS"
+    dst.mkdir(parents=True)
+    for sub in _CASE_FILES:
+        shutil.copytree(src / sub, dst / sub, ignore=shutil.ignore_patterns("polyMesh", "lagrangian", "uniform"))
+    return dst
+
+
+def _dat_rows(n: int = 30) -> list[list[float]]:
+    rows = []
+    for i in range(n):
+        t = 0.05 * (i + 1)
+        u = 0.02 * (i + 1)
+        f = max(0.0, 1.0 - 0.03 * i)
+        dep = 1000.0
+        rem = round(f * dep)
+        rows.append([t, u, dep, dep - rem, rem, rem / dep, dep - rem, 0, 0, rem * 1e-10, u])
+    return rows
+
+
+def make_fixtures(d: Path) -> dict[str, str]:
+    """Create the input files of the table under ``d``; returns the placeholder values (``o`` excluded)."""
+    d.mkdir(parents=True, exist_ok=True)
+    f: dict[str, str] = {"d": str(d / "somedir")}
+    (d / "somedir").mkdir()
+    garbage = bytes(range(256)) * 8 + b"\xff\xfe\x00\x00\xc3\x28"
+    for name in ("bin.dat", "bin.toml", "bin.json"):
+        (d / name).write_bytes(garbage)
+    f.update(bin=str(d / "bin.dat"), bin_toml=str(d / "bin.toml"), bin_json=str(d / "bin.json"))
+    (d / "bom.csv").write_bytes("\ufefftime,u_tau\n0,0\n10,0.8\n20,1.5\n".encode("utf-8"))
+    (d / "nan.csv").write_text("time,u_tau\n0,0\n10,nan\n20,1.5\n")
+    (d / "text.csv").write_text("time,u_tau\n0,0\n10,abc\n20,1.5\n")
+    (d / "short.csv").write_text("time,u_tau\n0,0\n10\n20,1.5\n")
+    (d / "empty.csv").write_text("")
+    (d / "empty.json").write_text("")
+    (d / "bad.toml").write_text("base = \n[grid\n")
+    f.update(bom=str(d / "bom.csv"), series_nan=str(d / "nan.csv"), series_text=str(d / "text.csv"),
+             series_short=str(d / "short.csv"), empty_csv=str(d / "empty.csv"), empty_json=str(d / "empty.json"),
+             bad_toml=str(d / "bad.toml"))
+    (d / "blocker").write_text("a file where a directory is expected\n")
+    f["blocker"] = str(d / "blocker")
+    # a case with a CFD time series (as after `resusfoam run` + `collect`)
+    case = _copy_case(d / "case")
+    rows = _dat_rows()
+    header = ("time,u_tau,fraction_remaining,deposited,released,remaining,released_rolling,released_sliding,"
+              "released_pulloff,deposited_mass,u_tau_deposit")
+    lines = [header] + [",".join(f"{v:.10g}" for v in (r[0], r[1], r[5], r[2], r[3], r[4], *r[6:])) for r in rows]
+    (case / "resuspension.csv").write_text("\n".join(lines) + "\n")
+    (case / "system" / "garbage").write_bytes(garbage)
+    f["case"] = str(case)
+    (d / "csv_nan.csv").write_text(header + "\n" + "0.1,nan,1,1000,0,1000,0,0,0,1e-7,0\n0.2,0.1,1,1000,0,1000,0,0,0,1e-7,0\n")
+    (d / "csv_text.csv").write_text(header + "\n" + "0.1,0.1,1,1000,0,1000,0,0,0,1e-7,0\n0.2,x,1,1000,0,1000,0,0,0,1e-7,0\n")
+    f.update(csv_nan=str(d / "csv_nan.csv"), csv_text=str(d / "csv_text.csv"))
+    # a case whose 0/U is binary
+    cb = _copy_case(d / "case_binU")
+    (cb / "0" / "U").write_bytes(garbage)
+    f["case_binU"] = str(cb)
+    # a case with the library's .dat output (for collect)
+    cr = _copy_case(d / "case_run")
+    seg = cr / "postProcessing" / "lagrangian" / "kinematicCloud" / "resuspension" / "0"
+    seg.mkdir(parents=True)
+    (seg / "floor.dat").write_text("# time u_tau ...\n" + "\n".join(" ".join(f"{v:.10g}" for v in r) for r in rows) + "\n")
+    f["case_run"] = str(cr)
+    # study specs
+    base = f'base = "{ROOT / "cases" / "channelRANS"}"\n'
+    spec = base + "[ramp]\nstart = 1.5\nend = 12.0\nduration = 1.0\n"
+    (d / "spec.toml").write_text(spec)
+    (d / "seed_empty.toml").write_text(spec + '[set]\nseed = ""\n')
+    (d / "nan.toml").write_text(base + "[ramp]\nstart = 1.5\nend = 12.0\n[grid]\nduration = [1.0, nan]\n")
+    f.update(spec=str(d / "spec.toml"), spec_seed_empty=str(d / "seed_empty.toml"), spec_nan=str(d / "nan.toml"))
+    return f
+
+
+def fill(argv: list[str], fixtures: dict[str, str], out_dir: Path) -> list[str]:
+    vals = dict(fixtures, o=str(out_dir))
+    return [a.format(**vals) for a in argv]
