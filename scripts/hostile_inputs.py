@@ -10,7 +10,8 @@ size fails with MemoryError instead of swapping the machine). Outcome per case:
               accepted, exit 0);
 * traceback - a Python traceback was printed;
 * silent    - exit 0 on bad input, or still running after --timeout seconds;
-* unclear   - any other exit, or a message that does not name the option/file.
+* unclear   - any other exit, or a message that does not name the option/file (or quotes a .tmp file or a
+              numpy repr such as np.float64(0.0)).
 
 ``partial`` counts the failing cases that left a file in their output directory. ``--lib`` picks the package to
 test (e.g. a ``git archive`` of an older commit) to get the "before" column.
@@ -48,7 +49,8 @@ def classify(rc: int | None, err: str, names: list[str] | None) -> str:
         return "clear" if rc == 0 else "unclear"
     if rc == 0:
         return "silent"
-    if rc == 2 and all(n.lower() in err.lower() for n in names) and ".tmp" not in err:
+    # a message quoting a temporary file or a numpy repr is not clear to a user
+    if rc == 2 and all(n.lower() in err.lower() for n in names) and ".tmp" not in err and "np.float64(" not in err:
         return "clear"
     return "unclear"
 
