@@ -252,9 +252,16 @@ def test_sigterm_to_real_run_np2_leaves_nothing(tmp_path):
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
     def solver_pids() -> list[int]:
-        r = subprocess.run(["pgrep", "-f", str(case)], capture_output=True, text=True)
-        mine = subprocess.run(["pgrep", "-f", "pimpleKinematicParcelFoam"], capture_output=True, text=True)
-        return sorted(set(map(int, mine.stdout.split())) | set(map(int, r.stdout.split())) - {proc.pid})
+        """Processes working in this case (mpirun, its ranks, the solver): cwd is the case directory."""
+        found = []
+        for d in os.listdir("/proc"):
+            if d.isdigit() and int(d) != proc.pid:
+                try:
+                    if Path(os.readlink(f"/proc/{d}/cwd")) == case.resolve():
+                        found.append(int(d))
+                except OSError:
+                    pass
+        return found
 
     t0 = time.monotonic()
     while time.monotonic() - t0 < 300:
