@@ -98,6 +98,7 @@ def _compare(args: argparse.Namespace) -> int:
 def _study(args: argparse.Namespace) -> int:
     from ..study import run_study
 
+    check_output("--out", args.out, directory=True)
     res = run_study(args.spec, jobs=args.jobs, retry_failed=args.retry_failed, progress=not args.quiet,
                     out=args.out)
     print(f"study {res.directory}: {res.done} done, {res.failed} failed, {res.skipped} already done; "
