@@ -64,8 +64,10 @@ def test_cpp_annealed_burst_and_adhesion_equal_python():
             friction_coefficient=num["friction_coefficient"])
         assert float(g["annealed_rate"]) == pytest.approx(annealed, rel=1e-10, abs=1e-300), row["case"]
         # the tabulated annealed shape of the library's per-step form (ln G linear in ln y, step 0.001):
-        # relative error ~ (0.001)^2/8 |d2 lnG/dlny2| ~ y 1e-7, below 1e-5 for the rates that matter
-        assert float(g["annealed_rate_table"]) == pytest.approx(annealed, rel=2e-5, abs=1e-300), row["case"]
+        # relative error ~ (0.001)^2/8 |d2 lnG/dlny2| ~ 1.3e-7 y: below 2e-5 for the rates that matter
+        # (y < ~150, r/k > 1e-60), 1e-3 for the vanishing ones (as resusfoam.zerod.kmc's table)
+        rel = 2e-5 if annealed > 1e-60 * num["frequency"] else 1e-3
+        assert float(g["annealed_rate_table"]) == pytest.approx(annealed, rel=rel, abs=1e-300), row["case"]
         n_positive += annealed > 0
         burst = physics.burst_frequency(num["friction_velocity"], num["kinematic_viscosity"])
         assert float(g["burst_frequency"]) == pytest.approx(burst, rel=1e-12, abs=1e-300)

@@ -187,7 +187,9 @@ template<class CloudType>
 void Foam::WallDeposition<CloudType>::info(Ostream& os)
 {
     PatchInteractionModel<CloudType>::info(os);
-    labelList n(nDeposited_);
+    // the patches every processor has (processor patches differ in number)
+    const label nGlobal = this->owner().mesh().boundaryMesh().nNonProcessor();
+    labelList n(SubList<label>(nDeposited_, nGlobal));
     Pstream::listCombineGather(n, plusEqOp<label>());
     forAll(n, patchi)
     {

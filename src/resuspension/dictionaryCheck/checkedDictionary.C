@@ -1,6 +1,7 @@
 #include "checkedDictionary.H"
 #include "Switch.H"
 #include "StringStream.H"
+#include "FlatOutput.H"
 #include <cmath>
 #include <vector>
 #include <algorithm>
@@ -177,9 +178,12 @@ void Foam::resuspension::checkedDictionary::checkUnknown() const
             if (d < best || (d == best && k < nearest)) { best = d; nearest = k; }
         }
         wordList valid(known_.sortedToc());
+        const std::string hint
+        (
+            nearest.size() ? ": did you mean '" + nearest + "'?" : std::string()
+        );
         FatalIOErrorInFunction(dict_)
-            << "Unknown keyword '" << key << "'"
-            << (nearest.size() ? std::string(": did you mean '") + nearest + "'?" : std::string())
-            << " Valid keywords: " << valid << exit(FatalIOError);
+            << "Unknown keyword '" << key << "'" << hint.c_str()
+            << " Valid keywords: " << flatOutput(valid) << exit(FatalIOError);
     }
 }

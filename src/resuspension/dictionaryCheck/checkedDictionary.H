@@ -104,7 +104,13 @@ public:
     EnumType enumeration(const Enum<EnumType>& names, const word& key) const
     {
         known_.insert(key);
-        return names.get(key, dict_);
+        if (!dict_.found(key, keyType::LITERAL))
+        {
+            FatalIOErrorInFunction(dict_)
+                << "Missing keyword '" << key << "': expected one of "
+                << names << exit(FatalIOError);
+        }
+        return enumValue(names, key);
     }
 
     //- Optional enumeration
@@ -115,7 +121,24 @@ public:
     ) const
     {
         known_.insert(key);
-        return names.getOrDefault(key, dict_, deflt);
+        if (!dict_.found(key, keyType::LITERAL)) return deflt;
+        return enumValue(names, key);
+    }
+
+    //- The enumeration of the keyword's word (FatalIOError naming the
+    //  keyword and the valid names otherwise)
+    template<class EnumType>
+    EnumType enumValue(const Enum<EnumType>& names, const word& key) const
+    {
+        const word name(dict_.get<word>(key, keyType::LITERAL));
+        if (!names.found(name))
+        {
+            FatalIOErrorInFunction(dict_)
+                << "Keyword '" << key << "' = " << name
+                << " is not valid: expected one of " << names
+                << exit(FatalIOError);
+        }
+        return names.get(name);
     }
 
     //- Optional switch
