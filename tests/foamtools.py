@@ -11,7 +11,10 @@ OFENV = ROOT / ".cache" / "ofenv.sh"
 
 
 def ensure_built() -> None:
-    """Install (cached) and build the library, solver and utilities; idempotent and quick when done."""
+    """Install (cached) and build the library, solver and utilities; idempotent and quick when done.
+    RESUSFOAM_SKIP_BUILD=1 uses what is built (e.g. a second work tree sharing another tree's .cache)."""
+    if os.environ.get("RESUSFOAM_SKIP_BUILD") == "1":
+        return
     subprocess.run(["bash", str(ROOT / "scripts" / "install-openfoam.sh")], check=True, capture_output=True)
     subprocess.run(["bash", str(ROOT / "scripts" / "build.sh")], check=True, capture_output=True)
 
