@@ -14,7 +14,7 @@ from typing import Sequence
 from .errors import InputError
 
 #: modules that provide ``register(subparsers)``; a module that is absent is skipped
-_COMMAND_MODULES = ("resusfoam.zerod.cli", "resusfoam.grains.cli", "resusfoam.foam.cli")
+_COMMAND_MODULES = ("resusfoam.zerod.cli", "resusfoam.grains.cli", "resusfoam.foam.cli", "resusfoam.calibrate.cli")
 
 
 def build_parser() -> argparse.ArgumentParser:

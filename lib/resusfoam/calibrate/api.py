@@ -1,0 +1,337 @@
+"""High-level calibration and prediction: :func:`calibrate` (fit + FIT.toml document + plot) and :func:`predict`."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..curves import u_at_fraction
+from ..errors import InputError
+from ..materials import Material
+from ..physics import Fluid
+from ..zerod.drive import Drive
+from ..zerod.kmc import KmcParams
+from ..zerod.rnr import RnrParams, biasi_parameters
+from .data import Dataset, Protocol, Schedule
+from .fit import WLS_FLOOR, FitResult, band, fit_curves, sample_parameters
+from .models import FITTABLE, KmcCurve, RnrCurve, kmc_defaults, parameter_specs, rnr_defaults
+from .record import FORMAT, fluid_of, kmc_inputs, parameter_values, rnr_inputs, scaled_material
+
+__all__ = ["Calibration", "Prediction", "calibrate", "curve_schedule", "predict", "plot_calibration"]
+
+
+@dataclass
+class Calibration:
+    """Result of :func:`calibrate`: the fit, the smooth model curve with its 95 % band, the FIT.toml document."""
+
+    fit: FitResult
+    datasets: list[Dataset]
+    protocol: Protocol
+    material: Material
+    fluid: Fluid
+    curve_u: NDArray[np.float64]
+    curve: NDArray[np.float64]
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+    document: dict[str, Any] = field(default_factory=dict)
+
+    def removal_u(self) -> dict[str, dict[str, float]]:
+        """u* [m/s] at 10/50/90 % removal: per dataset (first crossing, linear) and of the fitted curve."""
+        out: dict[str, dict[str, float]] = {}
+        for d in self.datasets:
+            out[d.name] = {f"u{p}": u_at_fraction(d.u_tau, d.fraction, 1 - p / 100) for p in (10, 50, 90)}
+        out["model"] = {f"u{p}": u_at_fraction(self.curve_u, self.curve, 1 - p / 100) for p in (10, 50, 90)}
+        return out
+
+
+def curve_schedule(protocol: Protocol, datasets: Sequence[Dataset], points: int = 160) -> tuple[Schedule, NDArray[np.float64]]:
+    """Schedule and u* [m/s] of the smooth curve drawn through the data.
+
+    steps/exposure: one hold at each u* of a log-spaced grid (for steps the earlier, lower steps add a hazard that
+    is exponentially smaller; the residuals use the exact sequence); ramp: the ramp; series: the series.
+    """
+    u_lo = min(float(d.u_tau.min()) for d in datasets)
+    u_hi = max(float(d.u_tau.max()) for d in datasets)
+    u = np.geomspace(0.5 * u_lo, 1.1 * u_hi, points)
+    if protocol.kind in ("steps", "exposure"):
+        return Schedule("levels", u_levels=u, durations=np.full(u.size, float(protocol.hold)), cumulative=False), u
+    fake = Dataset("curve", u, np.full(u.size, 0.5))
+    if protocol.kind == "series":
+        drive = protocol.series
+        assert drive is not None
+        t = drive.grid(points)
+        fake = Dataset("curve", np.maximum(drive.u_tau_at(t), 1e-12), np.full(t.size, 0.5), time=t)
+        s = protocol.schedule(fake)
+        return s, fake.u_tau
+    return protocol.schedule(fake), u
+
+
+def _model(model: str, material: Material, fluid: Fluid, kmc: KmcParams, rnr: RnrParams,
+           schedules: list[Schedule], **kw: Any) -> KmcCurve | RnrCurve:
+    if model == "kmc":
+        return KmcCurve(material, fluid, kmc, schedules, **kw)
+    return RnrCurve(material, fluid, rnr, schedules, **kw)
+
+
+def calibrate(
+    datasets: Sequence[Dataset],
+    protocol: Protocol,
+    *,
+    model: str,
+    material: Material,
+    fluid: Fluid,
+    fit: Sequence[str],
+    fix: Mapping[str, float] | None = None,
+    particles_counted: int | None = None,
+    kmc_options: KmcParams | None = None,
+    rnr_options: RnrParams | None = None,
+    starts: int = 4,
+    band_samples: int = 200,
+    command: str = "",
+) -> Calibration:
+    """Fit ``model`` ('kmc' or 'rnr') to ``datasets`` under ``protocol`` (see :mod:`resusfoam.calibrate.fit`).
+
+    ``material`` supplies Rp [m], rho_p [kg/m3], F_JKR [N], a0 [m] (and E* [Pa] if known); its f_r is the
+    default of roughness-factor only when that is neither fitted nor fixed. ``fix``: {name: value}.
+    """
+    if not datasets:
+        raise InputError("DATA.csv", "give at least one data file")
+    specs = parameter_specs(model)
+    kmc_options = kmc_options or KmcParams()
+    rnr_options = rnr_options or RnrParams()
+    fix = dict(fix or {})
+    for name in fit:
+        if name not in FITTABLE[model]:
+            raise InputError("--fit", f"unknown fit parameter {name!r} for --model {model} "
+                                      f"(choose from {', '.join(FITTABLE[model])})")
+    if model == "kmc":
+        defaults = kmc_defaults()
+        defaults.update({"adhesion-spread": kmc_options.adhesion_spread, "aero-cv": kmc_options.aero_cv,
+                         "frequency": kmc_options.frequency, "roughness-factor": material.roughness_factor})
+    else:
+        defaults = rnr_defaults(material.radius)
+        defaults["aero-cv"] = rnr_options.aero_cv
+    schedules = [protocol.schedule(d) for d in datasets]
+    cm = _model(model, material, fluid, kmc_options, rnr_options, schedules)
+    res = fit_curves(cm, datasets, protocol, fit=fit, fixed=fix, defaults=defaults,
+                     particles_counted=particles_counted, starts=starts)
+    sched, cu = curve_schedule(protocol, datasets)
+    curve_model = _model(model, material, fluid, kmc_options, rnr_options, [sched])
+    curve = curve_model.fractions(res.values)[0]
+    samples = sample_parameters(res, specs, band_samples, seed=1)
+    lo, hi = band(curve_model, samples)
+    cal = Calibration(res, list(datasets), protocol, material, fluid, cu, curve, np.minimum(lo, curve),
+                      np.maximum(hi, curve))
+    cal.document = _document(cal, model, kmc_options, rnr_options, particles_counted, command)
+    return cal
+
+
+def _document(cal: Calibration, model: str, kmc: KmcParams, rnr: RnrParams, counted: int | None,
+              command: str) -> dict[str, Any]:
+    res, mat, fl, prot = cal.fit, cal.material, cal.fluid, cal.protocol
+    specs = parameter_specs(model)
+    if res.objective_kind == "binomial":
+        objective = f"binomial deviance, N = {counted} particles counted per point"
+        weights = "none (binomial likelihood)"
+    else:
+        objective = "weighted least squares; residual variance estimated from the data (s^2 = S/(n - p))"
+        weights = (f"w_j = 1/(p0_j*(1 - p0_j) + {WLS_FLOOR:g}), p0 = model of an unweighted first fit "
+                   "(binomial-like variance with a 0.05 absolute floor)")
+    params: dict[str, Any] = {}
+    for name, spec in specs.items():
+        entry: dict[str, Any] = {"value": res.values[name], "status": res.status[name], "unit": spec.unit,
+                                 "meaning": spec.description}
+        prof = res.profiles.get(name)
+        if prof is not None:
+            for lv, tag in ((0.6827, "68"), (0.95, "95")):
+                lo, hi = prof.intervals[lv]
+                entry[f"lower{tag}"] = lo
+                entry[f"upper{tag}"] = hi
+            entry["identifiable"] = prof.identifiable(0.95)
+            entry["interval_method"] = "profile likelihood"
+        params[name] = entry
+    p_doc: dict[str, Any] = {"material": mat.name, "radius": mat.radius, "density": mat.density,
+                             "jkr_force": mat.jkr_force, "contact_radius": mat.contact_radius,
+                             "work_of_adhesion": mat.work_of_adhesion}
+    if mat.youngs_modulus:
+        p_doc["composite_modulus"] = mat.youngs_modulus
+    proto: dict[str, Any] = {"kind": prot.kind}
+    if prot.hold is not None:
+        proto["hold"] = prot.hold
+    if prot.ramp_rate is not None:
+        proto["ramp_rate"] = prot.ramp_rate
+    if prot.series_path:
+        proto["series"] = prot.series_path
+    if model == "kmc":
+        m_doc: dict[str, Any] = {"name": "kmc", "mechanism": kmc.mechanism, "lift": kmc.lift,
+                                 "aero_noise": kmc.aero_noise, "frequency_model": kmc.frequency_model,
+                                 "friction_coefficient": kmc.friction_coefficient}
+    else:
+        m_doc = {"name": "rnr", "lift": rnr.lift,
+                 "lever_ratio": "contact" if rnr.lever_ratio is None else rnr.lever_ratio,
+                 "adhesion": "lognormal in Biasi's units: median of Fa/F_JKR, geometric spread sigma'"}
+    ident = dict(res.identifiability)
+    ident_doc: dict[str, Any] = {k: v for k, v in ident.items() if not isinstance(v, dict)}
+    for k, v in ident.items():
+        if isinstance(v, dict):
+            ident_doc[k] = v
+    fit_doc: dict[str, Any] = {
+        "objective_value": res.objective, "dispersion": res.dispersion, "n_points": res.n_points,
+        "fitted": res.fitted, "internal_transform": [specs[n].transform for n in res.fitted],
+        "internal_best": res.internal_best(specs).tolist(),
+        "covariance": res.covariance.tolist(), "correlation": res.correlation.tolist(),
+        "hessian_regular": res.hessian_ok,
+        "start_objectives": [s["objective"] for s in res.starts],
+        "thresholds": [res.thresholds[0.6827], res.thresholds[0.95]],
+        "band": "95 % band from 200 parameter sets drawn from the Gaussian approximation N(best, covariance) "
+                "in the internal (log) coordinates",
+    }
+    for i, name in enumerate(res.fitted):
+        fit_doc[f"start_{name}"] = [s[name] for s in res.starts]
+    resid = []
+    for d, r in zip(cal.datasets, res.residuals):
+        resid.append({"name": d.name, "file": d.path, "u_tau": r["u_tau"], "data": r["data"], "model": r["model"],
+                      "residual": r["residual"], "pearson": r["pearson"],
+                      "rms_residual": float(np.sqrt(np.mean(r["residual"] ** 2)))})
+    levels = cal.removal_u()
+    return {
+        "calibration": {"format": FORMAT, "model": model, "command": command, "objective": objective,
+                        "weights": weights, "data": [d.path for d in cal.datasets],
+                        "converged": res.converged},
+        "particle": p_doc,
+        "fluid": {"density": fl.density, "kinematic_viscosity": fl.kinematic_viscosity, "gravity": fl.gravity},
+        "protocol": proto,
+        "model": m_doc,
+        "parameters": params,
+        "fit": fit_doc,
+        "identifiability": ident_doc,
+        "removal": {k: v for k, v in levels.items()},
+        "residuals": resid,
+    }
+
+
+def plot_calibration(path: str | Path, cal: Calibration, title: str = "") -> Path:
+    """Data points, fitted curve and its 95 % band, vs u* (log axis)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    p = Path(path)
+    try:
+        p.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError("--plot", f"cannot write {str(p)!r}: {exc.strerror or exc}") from None
+    res = cal.fit
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=120)
+    try:
+        ax.fill_between(cal.curve_u, cal.lower, cal.upper, color="C0", alpha=0.25, lw=0, label="95 % band (parameters)")
+        ax.plot(cal.curve_u, cal.curve, "-", color="C0", lw=1.8, label=f"{res.model.upper()} fit")
+        for i, d in enumerate(cal.datasets):
+            ax.plot(d.u_tau, d.fraction, "o^sDv<>"[i % 7], color=f"C{i + 1}", ms=5, mfc="none", label=d.name)
+        ax.set_xscale("log")
+        ax.set_xlabel("friction velocity u* [m/s]")
+        ax.set_ylabel("fraction remaining")
+        ax.set_ylim(0.0, 1.05)
+        ax.grid(True, alpha=0.3, which="both")
+        vals = ", ".join(f"{n} {res.values[n]:.3g}" for n in res.fitted)
+        fixed = ", ".join(f"{n} {v:.3g}" for n, v in res.values.items() if res.status[n] != "fitted")
+        ax.set_title(title or f"{cal.material.name}: {res.model.upper()} calibrated ({cal.protocol.describe()})",
+                     fontsize=10, pad=16)
+        ax.text(0.5, 1.01, f"fitted: {vals} | kept: {fixed}", transform=ax.transAxes, fontsize=6.5, color="0.3",
+                ha="center", va="bottom")
+        ax.legend(fontsize=8, loc="lower left")
+        fig.tight_layout()
+        try:
+            fig.savefig(p)
+        except OSError as exc:
+            raise InputError("--plot", f"cannot write {str(p)!r}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
+    return p
+
+
+# --------------------------------------------------------------------------------------------- predict
+@dataclass
+class Prediction:
+    """time [s], u_tau [m/s], fraction_remaining [-], lower/upper [-] (95 %), the material and fluid used."""
+
+    time: NDArray[np.float64]
+    u_tau: NDArray[np.float64]
+    fraction_remaining: NDArray[np.float64]
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+    material: Material
+    fluid: Fluid
+    model: str
+
+    def columns(self) -> dict[str, NDArray[np.float64]]:
+        return {"time": self.time, "u_tau": self.u_tau, "fraction_remaining": self.fraction_remaining,
+                "lower": self.lower, "upper": self.upper}
+
+
+def _fit_result_from_doc(doc: Mapping[str, Any]) -> FitResult:
+    f = doc["fit"]
+    values = parameter_values(doc)
+    return FitResult(model=doc["calibration"]["model"], fitted=list(f.get("fitted", [])), values=values,
+                     status={k: v["status"] for k, v in doc["parameters"].items()}, objective_kind="",
+                     objective=float(f.get("objective_value", 0.0)), dispersion=float(f.get("dispersion", 1.0)),
+                     thresholds={}, n_points=int(f.get("n_points", 0)), starts=[], profiles={},
+                     covariance=np.asarray(f.get("covariance", []), dtype=float).reshape(
+                         len(f.get("fitted", [])), len(f.get("fitted", []))),
+                     correlation=np.zeros((0, 0)), hessian_ok=True, residuals=[], weights=None)
+
+
+def predict(
+    doc: Mapping[str, Any],
+    drive: Drive,
+    *,
+    radius: float | None = None,
+    density: float | None = None,
+    fluid: Fluid | None = None,
+    particles: int | None = None,
+    output_points: int = 301,
+    biasi_scaling: bool = False,
+    samples: int = 200,
+    seed: int = 0,
+) -> Prediction:
+    """Carry a calibration to another radius [m]/density [kg/m3]/flow history (see record.scaled_material).
+
+    k, f_r, the spread and cv are kept (k belongs to the flow). RnR with ``biasi_scaling``: the fitted median and
+    geometric spread are multiplied by the ratio of Biasi et al.'s fits at the new and the calibrated radius.
+    The band is the central 95 % of the curves of ``samples`` parameter sets from the fit's covariance; with
+    ``particles`` N it also includes the Binomial(N, p)/N scatter of a finite deposit.
+    """
+    model = doc["calibration"]["model"]
+    specs = parameter_specs(model)
+    res = _fit_result_from_doc(doc)
+    r0 = float(doc["particle"]["radius"])
+    mat = scaled_material(doc, radius, density, 1.0)
+    fl = fluid or fluid_of(doc)
+    if model == "rnr" and biasi_scaling:
+        m0, s0 = biasi_parameters(r0)
+        m1, s1 = biasi_parameters(mat.radius)
+        v = dict(res.values)
+        v["adhesion-median"] *= m1 / m0
+        v["adhesion-spread"] *= s1 / s0
+        res.values = v
+    if model == "kmc":
+        _, _, kp = kmc_inputs(doc)
+        rp = RnrParams()
+    else:
+        _, _, rp = rnr_inputs(doc)
+        kp = KmcParams()
+    t_out = drive.output_times(output_points)
+    t_grid = drive.grid(400, extra=t_out)
+    idx = np.searchsorted(t_grid, t_out - 1e-12 * max(drive.end - drive.start, 1e-300))
+    sched = Schedule("drive", t_grid=t_grid, u_grid=drive.u_tau_at(t_grid), index=np.clip(idx, 0, t_grid.size - 1))
+    step = {"lnq_step": 0.01} if model == "kmc" else {"lnf_step": 0.01}
+    cm = _model(model, mat, fl, kp, rp, [sched], **step)
+    frac = cm.fractions(res.values)[0]
+    draws = sample_parameters(res, specs, samples, seed=seed) if res.fitted else [dict(res.values)]
+    lo, hi = band(cm, draws, particles=particles, seed=seed)
+    return Prediction(t_out, drive.u_tau_at(t_out), frac, np.minimum(lo, frac), np.maximum(hi, frac), mat, fl, model)
