@@ -51,14 +51,21 @@ class Calibration:
 def curve_schedule(protocol: Protocol, datasets: Sequence[Dataset], points: int = 160) -> tuple[Schedule, NDArray[np.float64]]:
     """Schedule and u* [m/s] of the smooth curve drawn through the data.
 
-    steps/exposure: one hold at each u* of a log-spaced grid (for steps the earlier, lower steps add a hazard that
-    is exponentially smaller; the residuals use the exact sequence); ramp: the ramp; series: the series.
+    exposure: one hold at each u* of a log-spaced grid; steps: a cumulative sequence on that grid whose step
+    duration gives the same exposure per unit of ln u* as the data's runs (mean number of steps per run over their
+    u* range); the residuals use the exact sequences. ramp: the ramp; series: the series.
     """
     u_lo = min(float(d.u_tau.min()) for d in datasets)
     u_hi = max(float(d.u_tau.max()) for d in datasets)
     u = np.geomspace(0.5 * u_lo, 1.1 * u_hi, points)
-    if protocol.kind in ("steps", "exposure"):
+    if protocol.kind == "exposure":
         return Schedule("levels", u_levels=u, durations=np.full(u.size, float(protocol.hold)), cumulative=False), u
+    if protocol.kind == "steps":
+        # the same total exposure as one run: the mean number of steps per run, spread over the fine grid
+        n_steps = float(np.mean([d.size for d in datasets]))
+        hold = float(protocol.hold) * n_steps * math.log(u[-1] / u[0]) / (
+            (points - 1) * max(math.log(u_hi / u_lo), 1e-9))
+        return Schedule("levels", u_levels=u, durations=np.full(u.size, hold), cumulative=True), u
     fake = Dataset("curve", u, np.full(u.size, 0.5))
     if protocol.kind == "series":
         drive = protocol.series

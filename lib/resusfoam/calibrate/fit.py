@@ -391,6 +391,14 @@ def identifiability_report(result: FitResult, protocol: Protocol, datasets: Sequ
             notes.append(
                 f"the adhesion spread and the aerodynamic cv both widen the curve: cv in [{cv.min():.3g}, {cv.max():.3g}] "
                 f"at 95 % while sqrt(sigma^2 + cv^2) stays in [{comb.min():.3g}, {comb.max():.3g}]; fix aero-cv.")
+    if result.model == "kmc" and "frequency" in result.fitted:
+        ekt = math.e * result.values["frequency"] * tc
+        if ekt < 3.0:
+            notes.append(
+                f"the best fit has e*k*t_c = {ekt:.3g} < 3: the eq.-6 rate is capped at e*k, so each step removes at "
+                f"most 1 - exp(-e*k*t_c) = {1 - math.exp(-ekt):.2f} of the deposit and the curve's shape comes from "
+                "the number of steps, not from the adhesion spread. This k is fixed by the cap (and the data's "
+                "tail), not by the activated physics; prefer a k from the flow (e.g. 0.00658 u*^2/nu) with --fix.")
     for n in bad:
         if not any(n in s for s in notes):
             p = result.profiles[n]

@@ -155,6 +155,13 @@ def _add_rnr_model(p: argparse.ArgumentParser, prefix_lift: bool) -> None:
                        help="lift force of the RnR model (default: %(default)s, as Reeks & Hall)")
 
 
+def _add_calibration(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--calibration", metavar="FIT.toml",
+                   help="take particle, fluid and model parameters from a 'resusfoam calibrate' record (the model "
+                        "options above are then ignored; --radius/--density carry the fit to another particle: "
+                        "F_JKR ∝ R, a0 from W, E*, R). Default: none")
+
+
 # ----------------------------------------------------------------------------------------- arg -> objects
 def material_from_args(args: argparse.Namespace) -> Material:
     """Material from --material and/or the explicit particle options (see the option group help)."""
@@ -260,11 +267,24 @@ def _u50(result_u: np.ndarray, frac: np.ndarray) -> str:
 
 
 # -------------------------------------------------------------------------------------------- commands
+def _from_calibration(args: argparse.Namespace, model: str) -> tuple[Material, Fluid, Any]:
+    """Particle, fluid and model parameters of ``--calibration FIT.toml`` (--radius/--density carried by the physics)."""
+    from ..calibrate.record import kmc_inputs, read_fit, rnr_inputs
+
+    if args.material is not None:
+        raise InputError("--calibration", "give either --calibration or --material, not both")
+    doc = read_fit(args.calibration)
+    return (kmc_inputs if model == "kmc" else rnr_inputs)(doc, radius=args.radius, density=args.density)
+
+
 def _cmd_kmc(args: argparse.Namespace) -> int:
     _check_output_points(args)
-    material = material_from_args(args)
-    fluid = _fluid(args)
-    params = _kmc_params(args)
+    if args.calibration:
+        material, fluid, params = _from_calibration(args, "kmc")
+    else:
+        material = material_from_args(args)
+        fluid = _fluid(args)
+        params = _kmc_params(args)
     drive = drive_from_args(args)
     res = run_kmc(drive, material, params, fluid=fluid, particles=args.particles, seed=args.seed,
                   method=args.method, output_points=args.output_points)
@@ -284,9 +304,12 @@ def _cmd_kmc(args: argparse.Namespace) -> int:
 
 def _cmd_rnr(args: argparse.Namespace) -> int:
     _check_output_points(args)
-    material = material_from_args(args)
-    fluid = _fluid(args)
-    params = _rnr_params(args, args.lift)
+    if args.calibration:
+        material, fluid, params = _from_calibration(args, "rnr")
+    else:
+        material = material_from_args(args)
+        fluid = _fluid(args)
+        params = _rnr_params(args, args.lift)
     drive = drive_from_args(args)
     res = run_rnr(drive, material, params, fluid=fluid, output_points=args.output_points)
     _writing("--out", args.out, lambda: res.to_csv(args.out))
@@ -381,6 +404,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     _add_drive(p)
     _add_sampling(p)
     _add_output(p, "CSV output: time,u_tau,fraction_remaining,remaining,released_* (one row per output time)")
+    _add_calibration(p)
     _accept_negative_numbers(p)
     p.set_defaults(func=_cmd_kmc)
 
@@ -399,6 +423,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     _add_rnr_model(p, prefix_lift=False)
     _add_drive(p)
     _add_output(p, "CSV output: time,u_tau,fraction_remaining (one row per output time)")
+    _add_calibration(p)
     _accept_negative_numbers(p)
     p.set_defaults(func=_cmd_rnr)
 

@@ -1,0 +1,157 @@
+"""resusfoam calibrate / predict: real-data fit, bad input, FIT.toml round trip, predict band and size scaling."""
+from __future__ import annotations
+
+import csv
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from resusfoam.calibrate import Protocol, calibrate, predict, read_dataset, read_fit
+from resusfoam.calibrate.models import KmcCurve
+from resusfoam.cli import main
+from resusfoam.curves import u_at_fraction
+from resusfoam.materials import Material, contact_radius_from_work, jkr_force_from_work
+from resusfoam.physics import Fluid
+from resusfoam.zerod.drive import Drive
+from resusfoam.zerod.kmc import KmcParams
+
+ROOT = Path(__file__).resolve().parents[1]
+RUNS = [ROOT / f"data/reeks-hall-2001/rh2001_alumina20_run{r}.csv" for r in (7, 8, 20)]
+PARTICLE = ["--radius", "10e-6", "--density", "3950", "--work-of-adhesion", "0.56", "--composite-modulus", "1.4e11",
+            "--fluid-density", "1.92", "--kinematic-viscosity", "1.96e-5"]
+R, W, E = 10e-6, 0.56, 1.4e11
+MAT = Material("alumina20", R, 3950.0, contact_radius_from_work(W, R, E), jkr_force_from_work(W, R), 1.0, E)
+FLUID = Fluid(1.92, 1.96e-5)
+
+
+@pytest.fixture(scope="module")
+def fit_toml(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("cal") / "FIT.toml"
+    rc = main(["calibrate", *map(str, RUNS), "--model", "kmc", *PARTICLE, "--protocol", "steps", "--hold", "1",
+               "--fit", "roughness-factor,adhesion-spread", "--fix", "frequency=94", "--out", str(out),
+               "--plot", str(out.with_suffix(".png"))])
+    assert rc == 0
+    return out
+
+
+def test_real_runs_converge_from_several_starts() -> None:
+    runs = [read_dataset(p) for p in RUNS]
+    cal = calibrate(runs, Protocol("steps", hold=1.0), model="kmc", material=MAT, fluid=FLUID,
+                    fit=["roughness-factor", "adhesion-spread"], fix={"frequency": 94.0}, starts=4)
+    res = cal.fit
+    assert len(res.starts) >= 3
+    objs = np.array([s["objective"] for s in res.starts])
+    assert np.all(np.abs(objs - res.objective) <= 1e-6 * res.objective)
+    for name in res.fitted:
+        ends = np.array([s[name] for s in res.starts])
+        assert np.all(np.abs(ends / res.values[name] - 1.0) < 1e-3), (name, ends)
+        assert res.profiles[name].identifiable()
+    # the three starts were genuinely different (screened points at least 0.3 apart in log space)
+    assert res.values["adhesion-spread"] > 1.0 and 1.0 < res.values["roughness-factor"] < 100.0
+
+
+def test_fit_toml_records_everything(fit_toml: Path) -> None:
+    doc = tomllib.loads(fit_toml.read_text())
+    assert doc["calibration"]["model"] == "kmc" and doc["protocol"] == {"kind": "steps", "hold": 1.0}
+    assert doc["particle"]["radius"] == 10e-6 and doc["particle"]["composite_modulus"] == 1.4e11
+    assert doc["fluid"]["density"] == 1.92
+    p = doc["parameters"]
+    assert p["frequency"]["status"] == "fixed" and p["frequency"]["value"] == 94.0
+    assert p["aero-cv"]["status"] == "default"
+    for name in ("roughness-factor", "adhesion-spread"):
+        e = p[name]
+        assert e["status"] == "fitted" and e["lower95"] < e["lower68"] < e["value"] < e["upper68"] < e["upper95"]
+    assert len(doc["residuals"]) == 3 and len(doc["fit"]["correlation"]) == 2
+    assert "weights" in doc["calibration"] and "w_j" in doc["calibration"]["weights"]
+    assert fit_toml.with_suffix(".png").stat().st_size > 10_000
+
+
+def test_kmc_calibration_round_trip(fit_toml: Path, tmp_path: Path) -> None:
+    """kmc --calibration FIT.toml reproduces the deterministic curve of the fit (Monte Carlo within 4 sigma)."""
+    doc = read_fit(fit_toml)
+    drive = Drive.ramp(0.1, 3.0)
+    pred = predict(doc, drive, output_points=31)
+    out = tmp_path / "kmc.csv"
+    n = 40_000
+    assert main(["kmc", "--calibration", str(fit_toml), "--ramp-rate", "0.1", "--u-tau-max", "3.0",
+                 "--particles", str(n), "--seed", "3", "--output-points", "31", "--out", str(out)]) == 0
+    with out.open() as fh:
+        rows = list(csv.DictReader(fh))
+    f_mc = np.array([float(r["fraction_remaining"]) for r in rows])
+    sd = np.sqrt(np.clip(pred.fraction_remaining * (1 - pred.fraction_remaining), 1e-4, None) / n)
+    assert np.max(np.abs(f_mc - pred.fraction_remaining) / sd) < 4.5
+    # rnr --calibration rejects a kmc record, with exit 2
+    assert main(["rnr", "--calibration", str(fit_toml), "--ramp-rate", "0.1", "--u-tau-max", "3", "--out",
+                 str(tmp_path / "r.csv")]) == 2
+
+
+def test_predict_band_and_size_scaling(fit_toml: Path, tmp_path: Path) -> None:
+    doc = read_fit(fit_toml)
+    drive = Drive.ramp(0.05, 6.0)
+    p1 = predict(doc, drive, output_points=600)
+    p2 = predict(doc, drive, radius=20e-6, output_points=600)
+    for p in (p1, p2):
+        assert np.all(p.lower <= p.fraction_remaining + 1e-12) and np.all(p.fraction_remaining <= p.upper + 1e-12)
+        assert np.max(p.upper - p.lower) > 0.01
+    # F_JKR ∝ R, a0 ∝ R^(2/3) (from W, E*): the rolling threshold scales as u* ∝ R^(-2/3) (no lift, Fg << Fa)
+    assert p2.material.jkr_force == pytest.approx(2 * p1.material.jkr_force)
+    assert p2.material.contact_radius == pytest.approx(2 ** (2 / 3) * p1.material.contact_radius)
+    ratio = u_at_fraction(p2.u_tau, p2.fraction_remaining, 0.5) / u_at_fraction(p1.u_tau, p1.fraction_remaining, 0.5)
+    # on a ramp the release barrier y* ~ ln(e*k*u*/(2*y*alpha)) is a little lower at the lower u* of the larger
+    # particle, so the ratio sits slightly above 2^(-2/3) (by ~ half of ln(u1/u2)/y* ~ 4 %)
+    assert 2 ** (-2 / 3) <= ratio <= 1.06 * 2 ** (-2 / 3)
+    # finite-N band is wider than the parameter band alone
+    p3 = predict(doc, drive, particles=200, output_points=600)
+    assert np.mean(p3.upper - p3.lower) > np.mean(p1.upper - p1.lower)
+    out = tmp_path / "pred.csv"
+    assert main(["predict", "--calibration", str(fit_toml), "--radius", "20e-6", "--ramp-rate", "0.05",
+                 "--u-tau-max", "6", "--out", str(out), "--plot", str(tmp_path / "pred.png")]) == 0
+    assert out.read_text().splitlines()[0] == "time,u_tau,fraction_remaining,lower,upper"
+
+
+def test_rnr_fit_and_steps_hold_ridge() -> None:
+    """RnR fits in Biasi's units; the KMC f_r moves with the hold so that f_r*ln(e*k*hold) stays put."""
+    runs = [read_dataset(p) for p in RUNS]
+    cal = calibrate(runs, Protocol("steps", hold=1.0), model="rnr", material=MAT, fluid=FLUID,
+                    fit=["adhesion-median", "adhesion-spread"], starts=3)
+    assert 1e-3 < cal.fit.values["adhesion-median"] < 0.1 and 2.0 < cal.fit.values["adhesion-spread"] < 20.0
+    comb = []
+    for hold in (0.1, 10.0):
+        c = calibrate(runs, Protocol("steps", hold=hold), model="kmc", material=MAT, fluid=FLUID,
+                      fit=["roughness-factor", "adhesion-spread"], fix={"frequency": 94.0}, starts=2)
+        comb.append(c.fit.values["roughness-factor"] * math.log(math.e * 94.0 * hold))
+    assert comb[0] == pytest.approx(comb[1], rel=0.1)
+
+
+def _write(path: Path, text: str) -> str:
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.mark.parametrize("case, needle", [
+    ("empty", "empty data file"),
+    ("fraction", "fraction_remaining must lie in [0, 1]"),
+    ("u_tau", "u_tau must be > 0"),
+    ("unknown_fit", "unknown fit name 'stiffness'"),
+    ("fixed_and_fitted", "frequency is both fitted (--fit) and fixed (--fix)"),
+    ("no_protocol", "--protocol: required"),
+])
+def test_bad_input_is_one_clear_error(case: str, needle: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    good = _write(tmp_path / "good.csv", "u_tau,fraction_remaining\n0.2,0.9\n0.5,0.5\n1.0,0.1\n")
+    data = {
+        "empty": _write(tmp_path / "empty.csv", ""),
+        "fraction": _write(tmp_path / "f.csv", "u_tau,fraction_remaining\n0.2,0.9\n0.5,1.5\n"),
+        "u_tau": _write(tmp_path / "u.csv", "u_tau,fraction_remaining\n0.2,0.9\n-0.5,0.5\n"),
+    }.get(case, good)
+    fit = {"unknown_fit": "roughness-factor,stiffness", "fixed_and_fitted": "roughness-factor,frequency"}.get(
+        case, "roughness-factor")
+    proto = [] if case == "no_protocol" else ["--protocol", "steps", "--hold", "1"]
+    argv = ["calibrate", data, "--model", "kmc", *PARTICLE, *proto, "--fit", fit, "--fix", "frequency=94",
+            "--out", str(tmp_path / "F.toml")]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert needle in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "F.toml").exists()
