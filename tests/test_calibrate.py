@@ -31,7 +31,7 @@ FLUID = Fluid(1.92, 1.96e-5)
 def fit_toml(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("cal") / "FIT.toml"
     rc = main(["calibrate", *map(str, RUNS), "--model", "kmc", *PARTICLE, "--protocol", "steps", "--hold", "1",
-               "--fit", "roughness-factor,adhesion-spread", "--fix", "frequency=94", "--out", str(out),
+               "--fit", "roughness-factor,adhesion-spread", "--fix", "frequency=95", "--out", str(out),
                "--plot", str(out.with_suffix(".png"))])
     assert rc == 0
     return out
@@ -40,7 +40,7 @@ def fit_toml(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_real_runs_converge_from_several_starts() -> None:
     runs = [read_dataset(p) for p in RUNS]
     cal = calibrate(runs, Protocol("steps", hold=1.0), model="kmc", material=MAT, fluid=FLUID,
-                    fit=["roughness-factor", "adhesion-spread"], fix={"frequency": 94.0}, starts=4)
+                    fit=["roughness-factor", "adhesion-spread"], fix={"frequency": 95.0}, starts=4)
     res = cal.fit
     assert len(res.starts) >= 3
     objs = np.array([s["objective"] for s in res.starts])
@@ -59,7 +59,7 @@ def test_fit_toml_records_everything(fit_toml: Path) -> None:
     assert doc["particle"]["radius"] == 10e-6 and doc["particle"]["composite_modulus"] == 1.4e11
     assert doc["fluid"]["density"] == 1.92
     p = doc["parameters"]
-    assert p["frequency"]["status"] == "fixed" and p["frequency"]["value"] == 94.0
+    assert p["frequency"]["status"] == "fixed" and p["frequency"]["value"] == 95.0
     assert p["aero-cv"]["status"] == "default"
     for name in ("roughness-factor", "adhesion-spread"):
         e = p[name]
@@ -121,8 +121,8 @@ def test_rnr_fit_and_steps_hold_ridge() -> None:
     comb = []
     for hold in (0.1, 10.0):
         c = calibrate(runs, Protocol("steps", hold=hold), model="kmc", material=MAT, fluid=FLUID,
-                      fit=["roughness-factor", "adhesion-spread"], fix={"frequency": 94.0}, starts=2)
-        comb.append(c.fit.values["roughness-factor"] * math.log(math.e * 94.0 * hold))
+                      fit=["roughness-factor", "adhesion-spread"], fix={"frequency": 95.0}, starts=2)
+        comb.append(c.fit.values["roughness-factor"] * math.log(math.e * 95.0 * hold))
     assert comb[0] == pytest.approx(comb[1], rel=0.1)
 
 
@@ -149,7 +149,7 @@ def test_bad_input_is_one_clear_error(case: str, needle: str, tmp_path: Path, ca
     fit = {"unknown_fit": "roughness-factor,stiffness", "fixed_and_fitted": "roughness-factor,frequency"}.get(
         case, "roughness-factor")
     proto = [] if case == "no_protocol" else ["--protocol", "steps", "--hold", "1"]
-    argv = ["calibrate", data, "--model", "kmc", *PARTICLE, *proto, "--fit", fit, "--fix", "frequency=94",
+    argv = ["calibrate", data, "--model", "kmc", *PARTICLE, *proto, "--fit", fit, "--fix", "frequency=95",
             "--out", str(tmp_path / "F.toml")]
     assert main(argv) == 2
     err = capsys.readouterr().err

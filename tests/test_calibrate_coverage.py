@@ -1,6 +1,6 @@
 """Coverage of the profile-likelihood intervals on synthetic data made with the project's own Monte Carlo.
 
-Known parameters (alumina 20 um in the Reeks & Hall fluid, f_r = 40, sigma = 1.2, k = 94 Hz, cv = 0.2); each
+Known parameters (alumina 20 um in the Reeks & Hall fluid, f_r = 40, sigma = 1.2, k = 95 Hz, cv = 0.2); each
 curve has 8 points, each point an independent exposure of 1 s of N = 10^4 particles simulated with run_kmc
 (exact sampler), so the binomial likelihood is the exact one. k and cv are fixed at their true values: with a
 single exposure time k is not identifiable against f_r (only f_r*ln(e*k*t) is), so the identifiable pair
@@ -21,7 +21,7 @@ R, W, E = 10e-6, 0.56, 1.4e11
 MAT_TRUE = Material("alumina20", R, 3950.0, contact_radius_from_work(W, R, E), jkr_force_from_work(W, R), 40.0, E)
 FLUID = Fluid(1.92, 1.96e-5)
 TRUE = {"roughness-factor": 40.0, "adhesion-spread": 1.2}
-PARAMS = KmcParams(adhesion_spread=1.2, aero_cv=0.2, frequency=94.0)
+PARAMS = KmcParams(adhesion_spread=1.2, aero_cv=0.2, frequency=95.0)
 U = np.array([0.15, 0.25, 0.35, 0.5, 0.7, 1.0, 1.5, 2.5])
 N = 10_000
 SEEDS = 40
@@ -40,7 +40,7 @@ def test_true_values_inside_95_percent_intervals() -> None:
     inside = {k: 0 for k in TRUE}
     for seed in range(SEEDS):
         cal = calibrate([synthetic(seed)], Protocol("exposure", hold=1.0), model="kmc", material=MAT_TRUE,
-                        fluid=FLUID, fit=list(TRUE), fix={"frequency": 94.0, "aero-cv": 0.2},
+                        fluid=FLUID, fit=list(TRUE), fix={"frequency": 95.0, "aero-cv": 0.2},
                         particles_counted=N, starts=1, band_samples=20)
         for name, true in TRUE.items():
             lo, hi = cal.fit.profiles[name].intervals[0.95]

@@ -38,7 +38,7 @@ independent exposure of --hold s), ramp (linear u*(t), --ramp-rate), or --u-tau-
 Objective: binomial deviance with --particles-counted N, else weighted least squares (weights in FIT.toml).
 Example: resusfoam calibrate data/reeks-hall-2001/*.csv --model kmc --radius 10e-6 --density 3950 \\
     --work-of-adhesion 0.56 --composite-modulus 1.4e11 --fluid-density 1.92 --kinematic-viscosity 1.96e-5 \\
-    --protocol steps --hold 1 --fit roughness-factor,adhesion-spread --fix frequency=94 --out FIT.toml --plot FIT.png"""
+    --protocol steps --hold 1 --fit roughness-factor,adhesion-spread --fix frequency=95 --out FIT.toml --plot FIT.png"""
 
 _PRED_DESC = """\
 Carry a calibration (FIT.toml) to another particle size or flow history: F_JKR ∝ R, a0 from W, E* and R;

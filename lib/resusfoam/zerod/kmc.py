@@ -69,12 +69,15 @@ __all__ = [
     "sample_population",
 ]
 
-#: default constant frequency factor k [Hz]: the order of the Reeks & Hall burst frequency 0.00658·u*²/nu
-#: at u* ≈ 0.5 m/s (110 Hz), the middle of the Table 1 threshold range (the review gives no value)
-DEFAULT_FREQUENCY: float = 100.0
-#: default std of ln Fa [-] (the review gives no value)
-DEFAULT_ADHESION_SPREAD: float = 1.0
-#: default relative std of the aerodynamic forces [-] (Reeks & Hall's rms/mean 0.2)
+#: default constant frequency factor k [Hz]: the Reeks & Hall burst frequency 0.00658·u*²/nu evaluated at the
+#: u*50 = 0.53 m/s of the Reeks & Hall (2001) alumina runs (nu = 1.96e-5 m2/s): 94.8 -> 95 Hz. The runs cannot identify k
+#: (only f_r·ln(e·k·t) is); see docs/calibration.md
+DEFAULT_FREQUENCY: float = 95.0
+#: default std of ln Fa [-]: KMC fit to the Reeks & Hall (2001) runs 7, 8, 20 (steps, 1 s hold, k = 95 Hz,
+#: cv = 0.2), the same for holds of 0.1 and 10 s (docs/calibration.md)
+DEFAULT_ADHESION_SPREAD: float = 1.77
+#: default relative std of the aerodynamic forces [-]: Reeks & Hall's rms/mean 0.2, kept (a fitted cv ≈ 0.56 only
+#: reproduces the data's tail through the X = max(0, 1 + cv·Z) clip; docs/calibration.md)
 DEFAULT_AERO_CV: float = 0.2
 AERO_NOISE: tuple[str, ...] = ("quenched", "annealed", "none")
 FREQUENCY_MODELS: tuple[str, ...] = ("constant", "burst")
@@ -89,10 +92,10 @@ Method = Literal["exact", "bkl"]
 class KmcParams:
     """Model options of the KMC (CLI option in brackets).
 
-    adhesion_spread   std of ln Fa [-] (--adhesion-spread, default 1.0; 0 = all particles at the mean)
+    adhesion_spread   std of ln Fa [-] (--adhesion-spread, default 1.77; 0 = all particles at the mean)
     aero_cv           relative std cv of the aerodynamic factor X = max(0, 1 + cv·Z) [-] (--aero-cv, 0.2)
     aero_noise        'quenched' (X once per particle), 'annealed' (rate averaged over X), 'none' (--aero-noise)
-    frequency         constant frequency factor k [Hz] (--frequency, default 100)
+    frequency         constant frequency factor k [Hz] (--frequency, default 95)
     frequency_model   'constant' (k = frequency) or 'burst' (k = 0.00658·u*²/nu) (--frequency-model)
     mechanism         'rolling' | 'sliding' | 'pulloff' | 'all' (--mechanism, default rolling)
     lift              'none' | 'leighton-acrivos' | 'hall' (--lift, default none)

@@ -63,7 +63,7 @@ class RnrParams:
     """Rock'n'Roll options (CLI option in brackets).
 
     adhesion         'lognormal' (mean F_JKR/f_r, spread ``adhesion_spread``) or 'biasi' (--rnr-adhesion)
-    adhesion_spread  std of ln Fa [-] for 'lognormal' (--adhesion-spread, default 1.0)
+    adhesion_spread  std of ln Fa [-] for 'lognormal' (--adhesion-spread, default 1.77)
     aero_cv          rms/mean of the aerodynamic force [-] (--aero-cv, default 0.2), > 0
     lever_ratio      r/a [-] (--lever-ratio, default 100), or None for 'contact' = 1.4·Rp/a0
     lift             'none' | 'leighton-acrivos' | 'hall' (--lift, default hall)
