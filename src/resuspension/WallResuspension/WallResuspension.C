@@ -1298,6 +1298,19 @@ Foam::WallResuspension<CloudType>::WallResuspension
 {}
 
 
+// * * * * * * * * * * * * * * * * Destructor  * * * * * * * * * * * * * * * //
+
+template<class CloudType>
+Foam::WallResuspension<CloudType>::~WallResuspension()
+{
+    // A deposit held out of the cloud at the end of the run is ours to free
+    if (held_)
+    {
+        for (parcelType* p : parcel_) delete p;
+    }
+}
+
+
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
 template<class CloudType>
@@ -1317,19 +1330,25 @@ void Foam::WallResuspension<CloudType>::preEvolve()
     // icoUncoupledKinematicCloud function object) have already written this
     // write time's parcels: write the hazard and counters as of now, aligned
     // with what was written, so that a restart starts from a consistent state
+    // (the deposit was held out of the cloud when it was written: it is
+    // returned and the cloud's files of this time are written again with it)
     writtenBeforeEvolve_ =
         time.writeTime() && isFile(time.timePath()/"uniform"/"time");
     if (writtenBeforeEvolve_)
     {
+        returnDeposit();
+        this->owner().write();
         writeHazard();
         writeProperties();
     }
 
     // Hold the deposit out of the cloud while it moves: deposited parcels do
     // not move, and the stock tracking would otherwise interpolate the flow
-    // and evaluate the particle forces for each of them several times a step.
-    // They are back in the cloud from postEvolve on (writing, counting,
-    // coupling fields and the next step see the full cloud).
+    // and evaluate the particle forces for each of them several times a step
+    // (and the deposit would collide). It stays out between steps, except at
+    // write times and for two-way coupled clouds (whose coupling fields are
+    // computed from the parcels after the step), so that a step touches no
+    // parcel's memory: the per-step work reads the arrays only.
     holdDeposit();
     if (monolayer_ && !monolayerCreated_)
     {
@@ -1375,7 +1394,10 @@ void Foam::WallResuspension<CloudType>::postEvolve()
             reentrain(*p, releasedFace[k]);
         }
     }
-    returnDeposit();
+    if (this->owner().solution().coupled() || this->owner().mesh().time().writeTime())
+    {
+        returnDeposit();
+    }
 
     reduceCounters(releasedFace, releasedMechanism, releasedMass);
     {

@@ -43,8 +43,11 @@ Description
     radius from the face, and marked with resuspension::releasedTypeId (the
     wallDeposition patch interaction model does not deposit them again
     unless redeposit). The deposit is held out of the cloud while the cloud
-    moves (deposited parcels do not move) and is back in it from postEvolve
-    on.
+    moves (deposited parcels do not move), and between steps for one-way
+    coupled clouds: it is back in the cloud at write times (a host that
+    writes the time before evolving the cloud has the cloud's files of that
+    time written again with it) and every step for two-way coupled clouds,
+    whose coupling fields are computed from the parcels.
 
     Optionally a monolayer of nParcels parcels is laid at the first step,
     uniformly by area over a wall patch (or the part of it whose face centres
@@ -201,7 +204,8 @@ private:
         DynamicList<scalar> hazard_;    // integral of r dt so far [-]
         DynamicList<scalar> mass_;      // nParticle x parcel mass [kg]
 
-        //- Whether the deposit is out of the cloud (between pre/postEvolve)
+        //- Whether the deposit is out of the cloud (during the cloud's motion,
+        //  and between steps but at write times for one-way clouds)
         bool held_;
 
         //- Whether the deposit has been read (first preEvolve)
@@ -343,7 +347,7 @@ public:
         );
     }
 
-    virtual ~WallResuspension() = default;
+    virtual ~WallResuspension();
 
     virtual void preEvolve();
     virtual void postEvolve();
