@@ -186,3 +186,22 @@ def rnr_inputs(doc: Mapping[str, Any], radius: float | None = None, density: flo
     params = RnrParams(adhesion="lognormal", adhesion_spread=s, aero_cv=v["aero-cv"],
                        lever_ratio=None if lever == "contact" else float(lever), lift=str(m.get("lift", "hall")))
     return mat, fluid_of(doc), params
+
+
+def wall_resuspension_entries(doc: Mapping[str, Any]) -> dict[str, str]:
+    """The ``wallResuspension`` keywords of a KMC calibration, as dictionary values (SI units): contactRadius [m],
+    jkrForce [N], roughnessFactor [-], adhesionSpread [-], mechanism, lift, frequencyModel, frequency [Hz],
+    aeroNoise, aeroCv [-] (what ``resusfoam set CASE --calibration FIT.toml`` writes)."""
+    mat, _fluid, p = kmc_inputs(doc)
+    return {
+        "contactRadius": f"{mat.contact_radius:.10g}",
+        "jkrForce": f"{mat.jkr_force:.10g}",
+        "roughnessFactor": f"{mat.roughness_factor:.10g}",
+        "adhesionSpread": f"{p.adhesion_spread:.10g}",
+        "mechanism": p.mechanism,
+        "lift": p.lift,
+        "frequencyModel": p.frequency_model,
+        "frequency": f"{p.frequency:.10g}",
+        "aeroNoise": p.aero_noise,
+        "aeroCv": f"{p.aero_cv:.10g}",
+    }

@@ -720,6 +720,32 @@ void Foam::WallResuspension<CloudType>::updateFaceState()
 
 
 template<class CloudType>
+template<class DrivingForce>
+void Foam::WallResuspension<CloudType>::integrateHazard
+(
+    const DrivingForce& driving,
+    const scalar dt,
+    DynamicList<label>& gone,
+    label& nBiased,
+    scalar& maxHazardStep
+)
+{
+    const label n = parcel_.size();
+    for (label i = 0; i < n; ++i)
+    {
+        const label f = face_[i];
+        const scalar D = driving(i, f);
+        const scalar rdt = D > 0 ? dt*hazardRate_[f]*shape_(resisting_[i]/D) : 0;
+        const scalar H = hazard_[i] + rdt;
+        hazard_[i] = H;
+        maxHazardStep = max(maxHazardStep, rdt);
+        nBiased += rdt > maxHazardStep_;
+        if (H >= budget_[i]) gone.append(i);
+    }
+}
+
+
+template<class CloudType>
 void Foam::WallResuspension<CloudType>::release
 (
     DynamicList<parcelType*>& releasedParcels,
@@ -734,19 +760,25 @@ void Foam::WallResuspension<CloudType>::release
     const label n = parcel_.size();
     DynamicList<label> gone;
 
-    // The hot loop: hazard of every deposited parcel
-    if (nMech_ == 1)
+    // The hot loop: hazard of every deposited parcel (reads the arrays only)
+    if (nMech_ == 1 && coeffs_.lift == liftType::none)
     {
-        for (label i = 0; i < n; ++i)
-        {
-            const label f = face_[i];
-            const scalar D = dragArm_[i]*dragScale_[f] + liftArm_[i]*liftScale_[f];
-            const scalar rdt = D > 0 ? dt*hazardRate_[f]*shape_(resisting_[i]/D) : 0;
-            hazard_[i] += rdt;
-            if (rdt > maxHazardStep) maxHazardStep = rdt;
-            nBiased += rdt > maxHazardStep_;
-            if (hazard_[i] >= budget_[i]) gone.append(i);
-        }
+        integrateHazard
+        (
+            [this](label i, label f) { return dragArm_[i]*dragScale_[f]; },
+            dt, gone, nBiased, maxHazardStep
+        );
+    }
+    else if (nMech_ == 1)
+    {
+        integrateHazard
+        (
+            [this](label i, label f)
+            {
+                return dragArm_[i]*dragScale_[f] + liftArm_[i]*liftScale_[f];
+            },
+            dt, gone, nBiased, maxHazardStep
+        );
     }
     else
     {

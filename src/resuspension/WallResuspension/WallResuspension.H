@@ -283,6 +283,16 @@ private:
                 label& nBiased,
                 scalar& maxHazardStep
             );
+            //- H += r dt for every single-mechanism parcel, D = driving(i, f)
+            template<class DrivingForce>
+            void integrateHazard
+            (
+                const DrivingForce& driving,
+                scalar dt,
+                DynamicList<label>& gone,
+                label& nBiased,
+                scalar& maxHazardStep
+            );
             void reentrain(parcelType& p, label face);
             //- Global counters of this step
             void reduceCounters
