@@ -117,7 +117,13 @@ def _add_kmc_model(p: argparse.ArgumentParser, lift_default: str = "none") -> No
                         "lift (default: %(default)s)")
     g.add_argument("--aero-noise", choices=AERO_NOISE, default="quenched",
                    help="quenched: X drawn once per particle; annealed: rate averaged over X at each instant "
-                        "(fixed 121-point quadrature); none: X = 1 (default: %(default)s)")
+                        "(fixed 121-point quadrature); none: X = 1; lognormal: X(t) = exp(sigma*Y - sigma^2/2), "
+                        "sigma^2 = ln(1+cv^2), Y an Ornstein-Uhlenbeck process of unit variance and correlation "
+                        "time --aero-correlation-time, updated exactly per step (docs/noise.md) "
+                        "(default: %(default)s)")
+    g.add_argument("--aero-correlation-time", type=float, default=None, metavar="TAU",
+                   help="correlation time tau [s] of --aero-noise lognormal (required with it; 0 = annealed "
+                        "limit; a very large value = quenched limit). `resusfoam wallstats` measures it")
     g.add_argument("--frequency", type=float, default=DEFAULT_FREQUENCY, metavar="HZ",
                    help="constant frequency factor k of eq. 6 [Hz] (default: %(default)s; the review gives no value)")
     g.add_argument("--frequency-model", choices=("constant", "burst"), default="constant",
@@ -216,6 +222,7 @@ def _kmc_params(args: argparse.Namespace) -> KmcParams:
         mechanism=args.mechanism,
         lift=args.lift,
         friction_coefficient=args.friction_coefficient,
+        aero_correlation_time=getattr(args, "aero_correlation_time", None),
     )
 
 

@@ -76,7 +76,8 @@ DEFAULT_FREQUENCY: float = 100.0
 DEFAULT_ADHESION_SPREAD: float = 1.0
 #: default relative std of the aerodynamic forces [-] (Reeks & Hall's rms/mean 0.2)
 DEFAULT_AERO_CV: float = 0.2
-AERO_NOISE: tuple[str, ...] = ("quenched", "annealed", "none")
+#: aeroNoise modes; "lognormal" (time-correlated log-normal factor) is in :mod:`.noise`
+AERO_NOISE: tuple[str, ...] = ("quenched", "annealed", "none", "lognormal")
 FREQUENCY_MODELS: tuple[str, ...] = ("constant", "burst")
 METHODS: tuple[str, ...] = ("exact", "bkl")
 #: mechanism codes in :attr:`KmcResult.mechanism` (-1: still attached)
@@ -91,7 +92,12 @@ class KmcParams:
 
     adhesion_spread   std of ln Fa [-] (--adhesion-spread, default 1.0; 0 = all particles at the mean)
     aero_cv           relative std cv of the aerodynamic factor X = max(0, 1 + cv·Z) [-] (--aero-cv, 0.2)
-    aero_noise        'quenched' (X once per particle), 'annealed' (rate averaged over X), 'none' (--aero-noise)
+    aero_noise        'quenched' (X once per particle), 'annealed' (rate averaged over X), 'none' (--aero-noise),
+                      or 'lognormal': X(t) = exp(sigma*Y(t) - sigma^2/2), sigma^2 = ln(1 + cv^2), Y a unit-variance
+                      Ornstein-Uhlenbeck process with correlation time aero_correlation_time, updated exactly over
+                      each step: Y <- exp(-dt/tau)*Y + sqrt(1 - exp(-2 dt/tau))*Z, Y(0) ~ N(0, 1) (see .noise)
+    aero_correlation_time  tau [s] of the lognormal noise, >= 0, inf allowed (--aero-correlation-time; required
+                      with lognormal; 0 = annealed limit, inf = quenched limit)
     frequency         constant frequency factor k [Hz] (--frequency, default 100)
     frequency_model   'constant' (k = frequency) or 'burst' (k = 0.00658·u*²/nu) (--frequency-model)
     mechanism         'rolling' | 'sliding' | 'pulloff' | 'all' (--mechanism, default rolling)
@@ -107,8 +113,10 @@ class KmcParams:
     mechanism: str = "rolling"
     lift: str = "none"
     friction_coefficient: float = physics.DEFAULT_FRICTION_COEFFICIENT
+    aero_correlation_time: float | None = None
 
     def __post_init__(self) -> None:
+        _check_correlation_time(self.aero_noise, self.aero_correlation_time)
         require_positive("--adhesion-spread", self.adhesion_spread, allow_zero=True)
         require_positive("--aero-cv", self.aero_cv, allow_zero=True)
         require_positive("--frequency", self.frequency)
@@ -572,7 +580,15 @@ def run_kmc(
     pop = sample_population(rng, n, material, params)
     model = RateModel(material, fluid, params)
     q = model.q_of(pop)
-    if method == "exact":
+    if params.aero_noise == "lognormal":  # time-correlated log-normal factor: stepped sampler of .noise
+        from .noise import sample_lognormal
+
+        if method != "exact":
+            raise InputError("--method", "--aero-noise lognormal is sampled by the exact (stepped) sampler only")
+        det, x0 = sample_lognormal(model, drive, q, rng, float(params.aero_cv),
+                                   float(params.aero_correlation_time), grid_points=int(grid_points))
+        pop = Population(pop.adhesion_force, x0)
+    elif method == "exact":
         det = sample_exact(model, drive, q, rng, grid_points=int(grid_points))
     else:
         det = sample_bkl(model, drive, q, rng, windows=int(bkl_windows))
@@ -603,6 +619,18 @@ def run_kmc(
         method=method,
         seed=int(seed),
     )
+
+
+def _check_correlation_time(noise: str, tau: float | None) -> None:
+    """aero_correlation_time: required with lognormal noise (>= 0, inf allowed), otherwise unused."""
+    if noise != "lognormal":
+        return
+    if tau is None:
+        raise InputError("--aero-correlation-time", "required with --aero-noise lognormal (seconds; 0 = annealed "
+                         "limit, a very large value = quenched limit)")
+    v = float(tau)
+    if not v >= 0.0:
+        raise InputError("--aero-correlation-time", f"must be >= 0 s, got {tau!r}")
 
 
 def _choice(option: str, value: str, choices: tuple[str, ...]) -> None:
