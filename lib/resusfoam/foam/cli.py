@@ -1,5 +1,5 @@
 """CLI sub-commands for OpenFOAM cases: ``collect``, ``ramp``, ``run``, ``compare``, ``study``, ``render``,
-``export`` (thin: parse, call the API in this sub-package, print)."""
+``export``, ``wallstats`` (thin: parse, call the API in this sub-package, print)."""
 from __future__ import annotations
 
 import argparse
@@ -125,6 +125,18 @@ def _export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _wallstats(args: argparse.Namespace) -> int:
+    from .wallstats import summary, wallstats_case
+
+    plot_output("--plot", args.plot)
+    check_output("--snippet", args.snippet)
+    ws, png, txt = wallstats_case(_case(args), patch=args.patch, start=args.start, normalise=args.normalise,
+                                  plot=args.plot, snippet_out=args.snippet)
+    print(summary(ws))
+    print(f"wrote {png}, {txt}")
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     fmt = argparse.ArgumentDefaultsHelpFormatter
     p = sub.add_parser(
@@ -246,3 +258,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--patch", default=None, help="deposit patch (default: the first wallResuspension patch)")
     p.add_argument("--out", default=None, help="output directory (default: CASE/export)")
     p.set_defaults(func=_export)
+
+    p = sub.add_parser(
+        "wallstats", formatter_class=fmt,
+        help="wall-shear statistics of the per-face u*(t) history (faceHistoryInterval): moments, log-normal "
+             "fit, autocorrelation, strong sweeps, DNS comparison, wallResuspension snippet",
+        description="Read postProcessing/lagrangian/<cloud>/<model>/<startTime>/<patch>_{faces,uTau}.dat "
+        "(written with faceHistoryInterval > 0; restarts merged) and compute, for tau_w = rho u*^2: mean u*, "
+        "rms/mean, skewness, flatness, a log-normal fit, the autocorrelation and its integral time in wall "
+        "units, the rate of strong sweeps (tau_w > mean + 1 sigma) and their spread over faces; compare with "
+        "DNS at Re_tau~180; write a plot and a wallResuspension snippet (aeroNoise lognormal, aeroCv, "
+        "aeroCorrelationTime, frequencyModel burst, burstCoefficient). See resusfoam.foam.wallstats.")
+    p.add_argument("case", metavar="CASE", help="OpenFOAM case directory (run with faceHistoryInterval > 0)")
+    p.add_argument("--patch", default=None, help="deposit patch (default: the first with a history)")
+    p.add_argument("--start", type=float, default=None, metavar="T",
+                   help="ignore samples before T [s] (spin-up)")
+    p.add_argument("--normalise", choices=("time", "area"), default="time",
+                   help="tau_w over its mean over faces and times (steady flow), or over the instantaneous "
+                        "area mean (a ramp)")
+    p.add_argument("--plot", default=None, help="PNG (default: CASE/wallstats_<patch>.png)")
+    p.add_argument("--snippet", default=None, help="snippet file (default: CASE/wallstats_<patch>.snippet)")
+    p.set_defaults(func=_wallstats)
