@@ -149,3 +149,15 @@ def test_no_history_says_which_keyword(tmp_path, capsys) -> None:
     assert main(["wallstats", str(case)]) == 2
     err = capsys.readouterr().err
     assert "faceHistoryInterval" in err and len(err.strip().splitlines()) == 1
+
+
+def test_collect_ignores_the_face_history_files(synth) -> None:
+    from resusfoam.foam.collect import collect
+
+    _, _, case = synth
+    seg = case / "postProcessing" / "lagrangian" / "kinematicCloud" / "resuspension" / "0"
+    (seg / "lowerWall.dat").write_text("# series\n0.1 0.2 10 0 10 1 0 0 0 1e-9 0.2\n")
+    try:
+        assert list(collect(case)) == ["lowerWall"]
+    finally:
+        (seg / "lowerWall.dat").unlink()

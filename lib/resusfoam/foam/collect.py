@@ -95,7 +95,9 @@ def collect(case: str | Path, cloud: str | None = None, model: str | None = None
     out: dict[str, TimeSeries] = {}
     for mdir in find_series_dirs(case, cloud, model):
         segments = sorted((d for d in mdir.iterdir() if d.is_dir() and _float_dir(d) is not None), key=_float_dir)
-        patches = sorted({f.stem for d in segments for f in d.glob("*.dat")})
+        # <patch>_faces.dat / <patch>_uTau.dat are the per-face history (faceHistoryInterval), not series
+        patches = sorted({f.stem for d in segments for f in d.glob("*.dat")
+                          if not f.stem.endswith(("_faces", "_uTau"))})
         for patch in patches:
             merged = np.empty((0, len(DAT_COLUMNS)))
             for seg in segments:
