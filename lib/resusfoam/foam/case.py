@@ -159,6 +159,8 @@ def kmc_params(model: ResuspensionModel):
         mechanism=model.word("mechanism", "rolling"),
         lift=model.word("lift", "none"),
         friction_coefficient=model.scalar("frictionCoefficient") if "frictionCoefficient" in model.coeffs else 0.5,
+        aero_correlation_time=(model.scalar("aeroCorrelationTime") if "aeroCorrelationTime" in model.coeffs
+                               else None),
     )
 
 
