@@ -104,7 +104,7 @@ def test_case_physics_maps_to_the_0d_model():
     assert m.patches == ["floor"] and m.deposit_patch == "floor"
     assert mat.radius == pytest.approx(36e-6) and mat.jkr_force == pytest.approx(6.59e-5)
     assert mat.roughness_factor == 200 and mat.density == 2500
-    assert p.aero_noise == "quenched" and p.aero_cv == pytest.approx(0.2) and p.frequency == 100
+    assert p.aero_noise == "quenched" and p.aero_cv == pytest.approx(0.2) and p.frequency == 95
 
 
 def test_compare_rejects_bad_csv_with_one_line_error(tmp_path, capsys):

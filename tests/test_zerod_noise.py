@@ -96,6 +96,9 @@ DRIVE = Drive.ramp(0.5, 1.5, 0.0)
 
 
 def _run(tau: float, seed: int, n: int = 20_000, **kw):
+    # adhesion spread 1 (not the calibrated 1.77): a narrower adhesion distribution leaves the aerodynamic
+    # noise visible, so that the annealed and quenched limits differ measurably at n = 2e4
+    kw.setdefault("adhesion_spread", 1.0)
     p = KmcParams(aero_noise="lognormal", aero_cv=0.4, aero_correlation_time=tau, **kw)
     return run_kmc(DRIVE, GLASS72, p, particles=n, seed=seed)
 
