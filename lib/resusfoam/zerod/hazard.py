@@ -1,36 +1,103 @@
-"""Cumulative hazard of tabulated rates, shared by the exact KMC sampler and Rock'n'Roll."""
+"""Cumulative hazard of tabulated rates and its exact inversion, shared by the exact KMC sampler and Rock'n'Roll.
+
+On each interval [t_i, t_i + Δt] the rate is taken log-linear, r(t_i + s) = r0·e^{λs} with λ = ln(r1/r0)/Δt.
+Its hazard is then, exactly,
+
+    ΔH = ∫_0^Δt r ds = r0·(e^{λΔt} − 1)/λ = Δt·r_max·(1 − e^{−|x|})/|x|,   x = λΔt = ln r1 − ln r0,
+
+written in the second form, which neither overflows nor cancels (``-expm1(-|x|)/|x|`` → 1 as x → 0). The time
+at which a fraction φ of ΔH is reached inverts in closed form,
+
+    s/Δt = ln(1 + φ·(e^{x} − 1))/x = log1p(φ·expm1(x))/x   (→ φ as x → 0).
+
+A rate that is exactly zero at one end (u* = 0 there) is taken linear instead (the trapezoid), and inverted as
+such: s/Δt = √φ (zero at the start) or 1 − √(1 − φ) (zero at the end).
+"""
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["cumulative_hazard"]
+__all__ = ["cumulative_hazard", "cumulative_hazard_log", "segment_fraction", "segment_hazard"]
+
+#: |x| below which the log-linear segment is treated as constant (relative error ~|x|/2 of 1e-12, i.e. none)
+_FLAT = 1e-12
+#: x above which log1p(φ·expm1(x)) is rewritten as x + ln(φ + (1 − φ)e^{−x}) to avoid overflow
+_STEEP = 50.0
 
 
-def cumulative_hazard(rate: NDArray[np.float64], time: NDArray[np.float64]) -> NDArray[np.float64]:
-    """H[..., i] = ∫_{t_0}^{t_i} r dt [-] for rates [1/s] tabulated at increasing times [s] (last axis).
+def segment_hazard(lnr0: NDArray[np.float64], lnr1: NDArray[np.float64], dt: NDArray[np.float64]) -> NDArray[np.float64]:
+    """ΔH [-] of log-linear segments from ln r0 to ln r1 [ln(1/s)] over ``dt`` [s] (broadcast; -inf = zero rate)."""
+    lnr0 = np.asarray(lnr0, dtype=np.float64)
+    lnr1 = np.asarray(lnr1, dtype=np.float64)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        top = np.maximum(lnr0, lnr1)
+        a = lnr1 - lnr0
+        np.abs(a, out=a)
+        f = np.negative(a)
+        np.expm1(f, out=f)
+        np.negative(f, out=f)
+        f /= a  # (1 - e^{-a})/a: nan at a = 0 and where both ends are zero, 0 at a = inf
+        f[a < _FLAT] = 1.0
+        zero_end = np.minimum(lnr0, lnr1) == -np.inf
+        f[zero_end] = 0.5  # trapezoid: one end (or both) exactly zero
+        del a, zero_end
+        np.exp(top, out=top)
+        top *= f
+        top *= dt
+    return top
 
-    On each interval the rate is taken log-linear (exponential in t), which integrates exactly to
-    dt·(r1 - r0)/ln(r1/r0); where an end is zero or the two ends are (nearly) equal the trapezoid rule is used.
-    Works in place on temporaries to keep the peak memory at a few copies of ``rate``.
+
+def segment_fraction(
+    phi: NDArray[np.float64], lnr0: NDArray[np.float64], lnr1: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Fraction s/Δt in [0, 1] of a segment at which a fraction ``phi`` of its hazard is reached (see module doc).
+
+    Exact inverse of :func:`segment_hazard`: the hazard of [0, s] is ``phi`` times that of the whole segment.
     """
+    phi = np.clip(np.asarray(phi, dtype=np.float64), 0.0, 1.0)
+    lnr0 = np.asarray(lnr0, dtype=np.float64)
+    lnr1 = np.asarray(lnr1, dtype=np.float64)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        x = lnr1 - lnr0
+        xs = np.minimum(x, _STEEP)
+        g = np.log1p(phi * np.expm1(xs)) / xs
+        steep = x > _STEEP
+        if steep.any():
+            xb, pb = x[steep], phi[steep]
+            g[steep] = 1.0 + np.log(pb + (1.0 - pb) * np.exp(-xb)) / xb
+        flat = np.abs(x) < _FLAT
+        g[flat] = phi[flat]
+        start0 = (lnr0 == -np.inf) & (lnr1 > -np.inf)
+        g[start0] = np.sqrt(phi[start0])
+        end0 = (lnr1 == -np.inf) & (lnr0 > -np.inf)
+        g[end0] = 1.0 - np.sqrt(1.0 - phi[end0])
+        both0 = (lnr0 == -np.inf) & (lnr1 == -np.inf)
+        g[both0] = phi[both0]
+    return np.clip(np.nan_to_num(g, nan=1.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
+
+
+def cumulative_hazard_log(lnrate: NDArray[np.float64], time: NDArray[np.float64]) -> NDArray[np.float64]:
+    """H[..., i] = ∫_{t_0}^{t_i} r dt [-] for ln rates [ln(1/s)] tabulated at increasing times [s] (last axis).
+
+    Each interval is integrated exactly for a log-linear rate (:func:`segment_hazard`).
+    """
+    lnrate = np.asarray(lnrate, dtype=np.float64)
     dt = np.diff(np.asarray(time, dtype=np.float64))
-    r0, r1 = rate[..., :-1], rate[..., 1:]
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        lnr = np.log(rate)
-        lr = lnr[..., 1:] - lnr[..., :-1]
-        del lnr
-        inc = r1 - r0
-        inc *= dt
-        inc /= lr
-    trap = ~(np.abs(lr) > 1e-6)
-    del lr
-    trap |= r0 <= 0.0
-    trap |= r1 <= 0.0
-    idx = np.nonzero(trap)
-    del trap
-    inc[idx] = 0.5 * dt[idx[-1]] * (r0[idx] + r1[idx])
-    h = np.empty(rate.shape)
+    inc = segment_hazard(lnrate[..., :-1], lnrate[..., 1:], dt)
+    h = np.empty(lnrate.shape)
     h[..., 0] = 0.0
     np.cumsum(inc, axis=-1, out=h[..., 1:])
     return h
+
+
+def cumulative_hazard(rate: NDArray[np.float64], time: NDArray[np.float64]) -> NDArray[np.float64]:
+    """H[..., i] = ∫_{t_0}^{t_i} r dt [-] for rates [1/s] (>= 0) tabulated at increasing times [s] (last axis).
+
+    On each interval the rate is taken log-linear (exponential in t), which integrates exactly to
+    Δt·(r1 − r0)/ln(r1/r0) (computed without cancellation, :func:`segment_hazard`); where an end is zero the
+    trapezoid rule is used.
+    """
+    with np.errstate(divide="ignore"):
+        lnrate = np.log(np.asarray(rate, dtype=np.float64))
+    return cumulative_hazard_log(lnrate, time)

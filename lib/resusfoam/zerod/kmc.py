@@ -52,7 +52,7 @@ from ..errors import InputError, require_positive
 from ..materials import Material
 from ..physics import AIR, Fluid
 from .drive import Drive
-from .hazard import cumulative_hazard
+from .hazard import cumulative_hazard_log, segment_fraction
 
 __all__ = [
     "AERO_NOISE",
@@ -162,6 +162,45 @@ def _annealed_tables(cv: float) -> tuple[NDArray[np.float64], ...]:
     return ax, aw, lng, g
 
 
+@functools.lru_cache(maxsize=8)
+def _annealed_slopes(cv: float) -> NDArray[np.float64]:
+    """Per-node increments of the ln G table (last one 0), for the direct linear interpolation below."""
+    lng = _annealed_tables(cv)[2]
+    slope = np.append(np.diff(lng), 0.0)
+    slope.setflags(write=False)
+    return slope
+
+
+_ANNEALED_LNY0 = float(_ANNEALED_LNY[0])
+_ANNEALED_INV_STEP = float((_ANNEALED_LNY.size - 1) / (_ANNEALED_LNY[-1] - _ANNEALED_LNY[0]))
+
+
+def _annealed_log_shape(
+    y: NDArray[np.float64], lng: NDArray[np.float64], slope: NDArray[np.float64], lng0: float
+) -> NDArray[np.float64]:
+    """ln G(y) by linear interpolation in ln y on the uniform :data:`_ANNEALED_LNY` grid.
+
+    Same values as ``np.interp(ln y, _ANNEALED_LNY, lng)``, but the node index is computed, not searched
+    (np.interp's binary search dominated the annealed sampler). Below the grid: ln G(0); above: -inf.
+    """
+    shape = np.shape(y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pos = np.log(np.ravel(y))
+    below = pos < _ANNEALED_LNY[0]
+    above = ~(pos <= _ANNEALED_LNY[-1])  # also nan
+    pos -= _ANNEALED_LNY0
+    pos *= _ANNEALED_INV_STEP
+    np.clip(pos, 0.0, float(lng.size - 1), out=pos)
+    i = pos.astype(np.intp)
+    pos -= i
+    out = slope[i]
+    out *= pos
+    out += lng[i]
+    out[below] = lng0
+    out[above] = -np.inf
+    return out.reshape(shape)
+
+
 class RateModel:
     """Detachment rates of a material/fluid/params set as r_m = k(u*)·G(c_m·q/D_m(u*)) (see module docstring).
 
@@ -193,6 +232,7 @@ class RateModel:
         self.annealed = params.aero_noise == "annealed" and params.aero_cv > 0.0
         if self.annealed:
             self._ax, self._aw, self._lng_table, self._g_table = _annealed_tables(float(params.aero_cv))
+            self._lng_slope = _annealed_slopes(float(params.aero_cv))
             self._g0 = math.e * float(self._aw.sum())
 
     # ------------------------------------------------------------------ per-particle scalar q
@@ -216,17 +256,41 @@ class RateModel:
             d = d + self.beta[:, None] * (u ** self.lift_exponent)[None, :]
         return d
 
+    def log_shape(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
+        """ln G(y) [-] with y = c·q/D (y = inf gives -inf). Annealed: interpolated in ln y (rel. error < 1e-5)."""
+        y = np.asarray(y, dtype=np.float64)
+        if not self.annealed:
+            return 1.0 - y
+        return _annealed_log_shape(y, self._lng_table, self._lng_slope, math.log(self._g0))
+
     def shape(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """G(y) [-] with y = c·q/D (y = inf gives 0). Annealed: interpolated in ln y (rel. error < 1e-5)."""
         y = np.asarray(y, dtype=np.float64)
         if not self.annealed:
             with np.errstate(over="ignore"):
                 return np.exp(1.0 - y)
+        return np.exp(self.log_shape(y))
+
+    def log_rate_table(self, u: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """ln of the total rate [ln(1/s)], shape (len(q), len(u)), for particles ``q`` at every u* of ``u``.
+
+        -inf where the rate is exactly zero (no driving force or no frequency at u* = 0).
+        """
+        u = np.asarray(u, dtype=np.float64)
+        q = np.asarray(q, dtype=np.float64)
         with np.errstate(divide="ignore"):
-            lny = np.log(y)
-        out = np.exp(np.interp(lny, _ANNEALED_LNY, self._lng_table))
-        out = np.where(lny < _ANNEALED_LNY[0], self._g0, out)
-        return np.where(lny > _ANNEALED_LNY[-1], 0.0, out)
+            lnk = np.log(np.asarray(self.frequency(u), dtype=np.float64))
+        d = self.driving(u)  # (M, T)
+        out: NDArray[np.float64] | None = None
+        for m in range(d.shape[0]):
+            inv_d = np.full(u.shape, np.inf)
+            np.divide(self.c[m], d[m], out=inv_d, where=d[m] > 0.0)
+            y = q[:, None] * inv_d[None, :]
+            lg = self.log_shape(y)
+            out = lg if out is None else np.logaddexp(out, lg, out=out)
+        assert out is not None
+        out += lnk[None, :]
+        return out
 
     def shape_upper_bound(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """A rigorous upper bound of G(y) (G itself, or the exact annealed G at the tabulated node below y)."""
@@ -302,39 +366,97 @@ def hazard_table(
     model: RateModel, t_grid: NDArray[np.float64], u_grid: NDArray[np.float64], lnq: NDArray[np.float64]
 ) -> NDArray[np.float64]:
     """Cumulative hazard H[j, i] = ∫_{t_0}^{t_i} r(t; q_j) dt [-], rate log-linear on each interval (exact then)."""
-    k = np.asarray(model.frequency(u_grid), dtype=np.float64)
-    d = model.driving(u_grid)  # (M, T)
-    q = np.exp(lnq)[:, None]
-    rate = np.zeros((lnq.size, t_grid.size))
-    for m in range(d.shape[0]):
-        inv_d = np.zeros_like(d[m])
-        np.divide(model.c[m], d[m], out=inv_d, where=d[m] > 0.0)
-        y = q * inv_d[None, :]
-        y[:, d[m] <= 0.0] = np.inf
-        rate += model.shape(y)
-        del y
-    rate *= k[None, :]
-    return cumulative_hazard(rate, t_grid)
+    return cumulative_hazard_log(model.log_rate_table(u_grid, np.exp(lnq)), t_grid)
 
 
 #: cap on the exact sampler's hazard table (q nodes × time nodes); long u*(t) histories get fewer q nodes
-MAX_TABLE_CELLS: int = 8_000_000
+MAX_TABLE_CELLS: int = 4_000_000
+#: largest change of ln r over one interval of the exact sampler's time grid, where particles can leave
+MAX_LNRATE_STEP: float = 0.1
+#: cap on the time nodes the refinement may add (beyond it the step above is relaxed uniformly)
+MAX_REFINED_NODES: int = 50_000
+#: q nodes used to decide the refinement (ln r is smooth in q; the table itself uses :func:`_lnq_grid`)
+_REFINE_Q_NODES: int = 33
+#: refinement passes, and parts an interval may be cut into per pass
+_REFINE_PASSES: int = 6
+_MAX_PARTS: int = 256
 
 
 def _lnq_grid(q: NDArray[np.float64], n_particles: int, n_times: int) -> NDArray[np.float64]:
     """Log-spaced q nodes covering the sample.
 
-    The spacing ``min(0.05, 0.2/N^(1/4))`` in ln q keeps the interpolation error of ln H (about step²/8 times
-    R/D ~ 10-20) an order of magnitude below the sampling noise 1/sqrt(N); at most 4096 nodes, and fewer (>= 128)
-    when the time grid is so long that the table would exceed :data:`MAX_TABLE_CELLS`.
+    Between two nodes ln H and ln r are interpolated linearly in q (not ln q): ln r is exactly linear in q for
+    one mechanism without annealed noise, and the curvature of ln H in q is only the variance of c/D over the
+    last e-fold of the hazard, O(1) against O(y) ~ 10-20 in ln q. The spacing ``min(0.1, 0.4/N^(1/4))`` in
+    ln q keeps that interpolation error (about step²/8) well below the sampling noise 1/sqrt(N); at most 2048
+    nodes, and fewer (>= 64) when the time grid is so long that the table would exceed :data:`MAX_TABLE_CELLS`.
     """
     lo, hi = math.log(float(q.min())), math.log(float(q.max()))
-    step = min(0.05, 0.2 / max(n_particles, 1) ** 0.25)
-    cap = max(128, MAX_TABLE_CELLS // max(n_times, 1))
-    n = int(min(4096, cap, max(2, math.ceil((hi - lo) / step) + 1)))
     if hi - lo < 1e-12:
         return np.array([lo, lo + 1e-9])
+    step = min(0.1, 0.4 / max(n_particles, 1) ** 0.25)
+    cap = max(64, MAX_TABLE_CELLS // max(n_times, 1))
+    n = int(min(2048, cap, max(2, math.ceil((hi - lo) / step) + 1)))
     return np.linspace(lo, hi, n)
+
+
+def _refined_grid(
+    model: RateModel, drive: Drive, t_grid: NDArray[np.float64], lnq: NDArray[np.float64], h_lo: float, h_hi: float
+) -> NDArray[np.float64]:
+    """Split the intervals of ``t_grid`` where ln r changes by more than :data:`MAX_LNRATE_STEP`.
+
+    Only intervals where some particle can leave count: those where, for some q node, the hazard reaches
+    ``h_lo`` by the interval's end and is still below ``h_hi`` at its start. Each such interval is cut into
+    equal parts (u* stays linear on each; at most 256 per pass, so a jump from a zero rate is resolved
+    geometrically), repeated until no interval needs cutting (at most 6 passes). At most
+    :data:`MAX_REFINED_NODES` nodes are added: beyond that the step is relaxed uniformly, so the cost is bounded.
+    """
+    q = np.exp(lnq)
+    t = t_grid
+    added = 0
+    for _ in range(_REFINE_PASSES):
+        lnr = model.log_rate_table(drive.u_tau_at(t), q)
+        h = cumulative_hazard_log(lnr, t)
+        with np.errstate(invalid="ignore"):
+            jump = np.abs(np.diff(lnr, axis=1))
+        jump[np.isnan(jump)] = 0.0  # zero rate at both ends
+        jump[~((h[:, 1:] >= h_lo) & (h[:, :-1] <= h_hi))] = 0.0
+        # at most _MAX_PARTS parts per pass: a jump from a zero rate (inf) is resolved geometrically
+        worst = np.minimum(jump.max(axis=0), _MAX_PARTS * MAX_LNRATE_STEP)
+        parts = np.ceil(worst / MAX_LNRATE_STEP)
+        extra = float((parts - 1.0).clip(0.0).sum())
+        budget = MAX_REFINED_NODES - added
+        if extra < 1.0 or budget < 1:
+            break
+        if extra > budget:
+            parts = np.ceil(worst / MAX_LNRATE_STEP * (budget / extra))
+        parts = np.maximum(parts, 1.0).astype(np.int64)
+        cut = np.flatnonzero(parts > 1)
+        if cut.size == 0:
+            break
+        k = parts[cut]
+        owner = np.repeat(cut, k - 1)
+        step = np.repeat((t[cut + 1] - t[cut]) / k, k - 1)
+        rank = np.arange(owner.size) - np.repeat(np.cumsum(k - 1) - (k - 1), k - 1) + 1
+        new = t[owner] + rank * step
+        added += new.size
+        t = np.sort(np.concatenate((t, new)))
+    return t
+
+
+def _interp_rows(
+    table: NDArray[np.float64], base0: NDArray[np.int64], th: NDArray[np.float64], nt: int, i: NDArray[np.int64]
+) -> NDArray[np.float64]:
+    """(1 - th)·table[j, i] + th·table[j + 1, i] on the flattened table (base0 = j·nt); -inf stays -inf."""
+    a = table[base0 + i]
+    b = table[base0 + nt + i]
+    out = b - a
+    out *= th
+    out += a
+    bad = np.isnan(out)
+    if bad.any():
+        out[bad] = -np.inf
+    return out
 
 
 def sample_exact(
@@ -344,7 +466,12 @@ def sample_exact(
     rng: np.random.Generator,
     grid_points: int = 2000,
 ) -> Detachments:
-    """Exact sampler: invert each particle's cumulative hazard (see module docstring). Draws E (n), then U (n)."""
+    """Exact sampler: invert each particle's cumulative hazard (see module docstring). Draws E (n), then U (n).
+
+    The time grid (``grid_points`` uniform times plus every drive node) is refined where ln r changes by more
+    than :data:`MAX_LNRATE_STEP` per interval; the hazard is integrated and inverted exactly for a rate
+    log-linear on each interval, so the result does not depend on ``grid_points`` beyond that.
+    """
     n = q.size
     e = rng.standard_exponential(n)
     u_mech = rng.random(n) if len(model.mechanisms) > 1 else None
@@ -353,28 +480,29 @@ def sample_exact(
     movable = np.isfinite(q)
     if not movable.any():
         return Detachments(times, mech)
-    qm = q[movable]
-    t_grid = drive.grid(grid_points)
-    u_grid = drive.u_tau_at(t_grid)
-    lnq = _lnq_grid(qm, n, t_grid.size)
-    lnh = hazard_table(model, t_grid, u_grid, lnq)
+    qm, em = q[movable], e[movable]
+    e_min, e_max = float(em.min()), float(em.max())
+    lnq_lo, lnq_hi = math.log(float(qm.min())), math.log(float(qm.max()))
+    coarse = np.linspace(lnq_lo, max(lnq_hi, lnq_lo + 1e-9), _REFINE_Q_NODES if lnq_hi > lnq_lo else 2)
+    t_grid = _refined_grid(model, drive, drive.grid(grid_points), coarse, 1e-3 * e_min, 10.0 * e_max)
     nt = t_grid.size
+    lnq = _lnq_grid(qm, n, nt)
+    lnr = model.log_rate_table(drive.u_tau_at(t_grid), np.exp(lnq))
+    lnh = cumulative_hazard_log(lnr, t_grid)
     np.maximum(lnh, 1e-300, out=lnh)
     np.log(lnh, out=lnh)
     lnh = lnh.ravel()
-    s = (np.log(qm) - lnq[0]) / (lnq[1] - lnq[0])
-    j = np.clip(np.floor(s).astype(np.int64), 0, lnq.size - 2)
-    th = np.clip(s - j, 0.0, 1.0)
+    lnr = lnr.ravel()
+    # node j below each particle (uniform in ln q), weight th linear in q
+    qnode = np.exp(lnq)
+    j = np.clip(np.floor((np.log(qm) - lnq[0]) / (lnq[1] - lnq[0])).astype(np.int64), 0, lnq.size - 2)
+    th = np.clip((qm - qnode[j]) / (qnode[j + 1] - qnode[j]), 0.0, 1.0)
     base0 = j * nt
-    base1 = base0 + nt
-    target = np.log(e[movable])
+    target = np.log(em)
 
-    def lnh_at(i: NDArray[np.int64] | int) -> NDArray[np.float64]:
-        return (1.0 - th) * lnh[base0 + i] + th * lnh[base1 + i]
-
-    leaves = lnh_at(nt - 1) >= target
+    leaves = _interp_rows(lnh, base0, th, nt, np.full(qm.size, nt - 1)) >= target
     idx = np.flatnonzero(leaves)
-    th, base0, base1, target = th[idx], base0[idx], base1[idx], target[idx]
+    th, base0, target = th[idx], base0[idx], target[idx]
     lo = np.zeros(idx.size, dtype=np.int64)  # lnH(lo) < target (H(t_0) = 0)
     hi = np.full(idx.size, nt - 1, dtype=np.int64)  # lnH(hi) >= target
     while True:
@@ -382,12 +510,13 @@ def sample_exact(
         if not active.any():
             break
         mid = (lo + hi) // 2
-        up = lnh_at(mid) >= target
+        up = _interp_rows(lnh, base0, th, nt, mid) >= target
         hi = np.where(up, mid, hi)
         lo = np.where(up, lo, mid)
-    h0, h1 = np.exp(lnh_at(lo)), np.exp(lnh_at(hi))
-    h0 = np.where(lo == 0, 0.0, h0)
-    frac = np.clip((np.exp(target) - h0) / np.maximum(h1 - h0, 1e-300), 0.0, 1.0)
+    h0 = np.where(lo == 0, 0.0, np.exp(_interp_rows(lnh, base0, th, nt, lo)))
+    h1 = np.exp(_interp_rows(lnh, base0, th, nt, hi))
+    phi = (em[idx] - h0) / np.maximum(h1 - h0, 1e-300)
+    frac = segment_fraction(phi, _interp_rows(lnr, base0, th, nt, lo), _interp_rows(lnr, base0, th, nt, hi))
     t_event = t_grid[lo] + frac * (t_grid[hi] - t_grid[lo])
     sel = np.flatnonzero(movable)[idx]
     times[sel] = t_event
