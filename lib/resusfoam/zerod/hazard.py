@@ -60,21 +60,33 @@ def segment_fraction(
     lnr1 = np.asarray(lnr1, dtype=np.float64)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         x = lnr1 - lnr0
-        xs = np.minimum(x, _STEEP)
-        g = np.log1p(phi * np.expm1(xs)) / xs
-        steep = x > _STEEP
-        if steep.any():
-            xb, pb = x[steep], phi[steep]
-            g[steep] = 1.0 + np.log(pb + (1.0 - pb) * np.exp(-xb)) / xb
-        flat = np.abs(x) < _FLAT
-        g[flat] = phi[flat]
-        start0 = (lnr0 == -np.inf) & (lnr1 > -np.inf)
-        g[start0] = np.sqrt(phi[start0])
-        end0 = (lnr1 == -np.inf) & (lnr0 > -np.inf)
-        g[end0] = 1.0 - np.sqrt(1.0 - phi[end0])
-        both0 = (lnr0 == -np.inf) & (lnr1 == -np.inf)
-        g[both0] = phi[both0]
-    return np.clip(np.nan_to_num(g, nan=1.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
+        g = np.minimum(x, _STEEP)
+        np.expm1(g, out=g)
+        g *= phi
+        np.log1p(g, out=g)
+        g /= x
+        odd = ~(np.abs(x) <= _STEEP)  # steep, or a zero rate at an end (x = ±inf or nan)
+        odd |= np.abs(x) < _FLAT
+        if odd.any():
+            k = np.flatnonzero(odd)
+            g[k] = _odd_fraction(phi[k], lnr0[k], lnr1[k])
+        np.clip(g, 0.0, 1.0, out=g)
+    return g
+
+
+def _odd_fraction(phi: NDArray[np.float64], lnr0: NDArray[np.float64], lnr1: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`segment_fraction` where |x| > 50, |x| < 1e-12 or an end rate is zero (rare: done on a subset)."""
+    x = lnr1 - lnr0
+    g = np.array(phi)  # flat segment, and both ends zero
+    up = x > _STEEP
+    g[up] = 1.0 + np.log(phi[up] + (1.0 - phi[up]) * np.exp(-x[up])) / x[up]
+    down = x < -_STEEP
+    g[down] = np.log1p(phi[down] * np.expm1(x[down])) / x[down]
+    start0 = (lnr0 == -np.inf) & (lnr1 > -np.inf)
+    g[start0] = np.sqrt(phi[start0])  # linear rate from zero
+    end0 = (lnr1 == -np.inf) & (lnr0 > -np.inf)
+    g[end0] = 1.0 - np.sqrt(1.0 - phi[end0])  # linear rate to zero
+    return np.nan_to_num(g, nan=1.0, posinf=1.0, neginf=0.0)
 
 
 def cumulative_hazard_log(lnrate: NDArray[np.float64], time: NDArray[np.float64]) -> NDArray[np.float64]:

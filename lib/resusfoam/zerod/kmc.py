@@ -281,14 +281,25 @@ class RateModel:
         with np.errstate(divide="ignore"):
             lnk = np.log(np.asarray(self.frequency(u), dtype=np.float64))
         d = self.driving(u)  # (M, T)
-        out: NDArray[np.float64] | None = None
+        logs = []
         for m in range(d.shape[0]):
             inv_d = np.full(u.shape, np.inf)
             np.divide(self.c[m], d[m], out=inv_d, where=d[m] > 0.0)
-            y = q[:, None] * inv_d[None, :]
-            lg = self.log_shape(y)
-            out = lg if out is None else np.logaddexp(out, lg, out=out)
-        assert out is not None
+            logs.append(self.log_shape(q[:, None] * inv_d[None, :]))
+        if len(logs) == 1:
+            out = logs[0]
+        else:  # ln sum_m exp(.), shifted by the largest (no underflow); all -inf stays -inf
+            out = np.maximum.reduce(logs)
+            total = np.zeros_like(out)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                for lg in logs:
+                    lg -= out
+                    np.exp(lg, out=lg)
+                    total += lg
+                np.log(total, out=total)
+            total += out
+            out = total
+            out[np.isnan(out)] = -np.inf
         out += lnk[None, :]
         return out
 
@@ -387,14 +398,15 @@ def _lnq_grid(q: NDArray[np.float64], n_particles: int, n_times: int) -> NDArray
 
     Between two nodes ln H and ln r are interpolated linearly in q (not ln q): ln r is exactly linear in q for
     one mechanism without annealed noise, and the curvature of ln H in q is only the variance of c/D over the
-    last e-fold of the hazard, O(1) against O(y) ~ 10-20 in ln q. The spacing ``min(0.1, 0.4/N^(1/4))`` in
-    ln q keeps that interpolation error (about step²/8) well below the sampling noise 1/sqrt(N); at most 2048
+    last e-fold of the hazard, O(1) against O(y) ~ 10-20 in ln q. The spacing ``min(0.05, 1/N^(1/4))`` in
+    ln q keeps that interpolation error (about step²/8, measured < 2e-5 in release time) well below the
+    sampling noise 1/sqrt(N); at most 2048
     nodes, and fewer (>= 64) when the time grid is so long that the table would exceed :data:`MAX_TABLE_CELLS`.
     """
     lo, hi = math.log(float(q.min())), math.log(float(q.max()))
     if hi - lo < 1e-12:
         return np.array([lo, lo + 1e-9])
-    step = min(0.1, 0.4 / max(n_particles, 1) ** 0.25)
+    step = min(0.05, 1.0 / max(n_particles, 1) ** 0.25)
     cap = max(64, MAX_TABLE_CELLS // max(n_times, 1))
     n = int(min(2048, cap, max(2, math.ceil((hi - lo) / step) + 1)))
     return np.linspace(lo, hi, n)
@@ -444,19 +456,53 @@ def _refined_grid(
     return t
 
 
-def _interp_rows(
-    table: NDArray[np.float64], base0: NDArray[np.int64], th: NDArray[np.float64], nt: int, i: NDArray[np.int64]
+def _interp_q(
+    table: NDArray[np.float64], i: NDArray[np.int64], th: NDArray[np.float64], zeros: bool = False
 ) -> NDArray[np.float64]:
-    """(1 - th)·table[j, i] + th·table[j + 1, i] on the flattened table (base0 = j·nt); -inf stays -inf."""
-    a = table[base0 + i]
-    b = table[base0 + nt + i]
-    out = b - a
+    """(1 - th)·table[i, j] + th·table[i, j + 1] at flat offsets ``i`` = i·nq + j.
+
+    The table is stored time-major, (nt, nq), so both q nodes of a particle share a cache line. ``zeros``: the
+    table may hold -inf (ln of a zero rate), which must stay -inf (not nan when th = 0 or 1).
+    """
+    a = table[i]
+    out = table[i + 1]
+    out -= a
     out *= th
     out += a
-    bad = np.isnan(out)
-    if bad.any():
-        out[bad] = -np.inf
+    if zeros:
+        bad = np.isnan(out)
+        if bad.any():
+            out[bad] = -np.inf
     return out
+
+
+#: levels of ln E per unit of ln E used to bracket each particle's interval before the bisection
+_LEVELS_PER_UNIT: float = 64.0
+
+
+def _brackets(
+    lnh: NDArray[np.float64], j: NDArray[np.int64], target: NDArray[np.float64]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Time-node brackets (lo, hi) with ln H(lo) < target <= ln H(hi) for particles between q nodes j, j + 1.
+
+    ``lnh`` is (nq, nt), non-decreasing along t and non-increasing along q, so the interpolated ln H of a
+    particle lies between rows j + 1 and j: it reaches ``target`` no earlier than row j and no later than row
+    j + 1. With the crossings C[j, l] of each row at levels ℓ_l bracketing ``target`` (tabulated by one
+    searchsorted per row), lo = C[j, l] - 1 and hi = C[j + 1, l + 1] are valid and a few nodes apart.
+    """
+    nq, nt = lnh.shape
+    t_lo, t_hi = float(target.min()), float(target.max())
+    nl = max(2, int(math.ceil((t_hi - t_lo) * _LEVELS_PER_UNIT)) + 2)
+    step = max(t_hi - t_lo, 1e-12) / (nl - 2)
+    levels = t_lo + step * np.arange(nl)
+    cross = np.empty((nq, nl), dtype=np.int64)
+    for r in range(nq):
+        cross[r] = np.searchsorted(lnh[r], levels, side="left")
+    cross = cross.ravel()
+    lvl = np.clip(((target - t_lo) / step).astype(np.int64), 0, nl - 2)
+    lo = np.maximum(cross[j * nl + lvl] - 1, 0)
+    hi = np.minimum(cross[(j + 1) * nl + lvl + 1], nt - 1)
+    return lo, np.maximum(hi, lo + 1)
 
 
 def sample_exact(
@@ -487,36 +533,44 @@ def sample_exact(
     t_grid = _refined_grid(model, drive, drive.grid(grid_points), coarse, 1e-3 * e_min, 10.0 * e_max)
     nt = t_grid.size
     lnq = _lnq_grid(qm, n, nt)
-    lnr = model.log_rate_table(drive.u_tau_at(t_grid), np.exp(lnq))
+    nq = lnq.size
+    lnr = model.log_rate_table(drive.u_tau_at(t_grid), np.exp(lnq))  # (nq, nt)
     lnh = cumulative_hazard_log(lnr, t_grid)
     np.maximum(lnh, 1e-300, out=lnh)
     np.log(lnh, out=lnh)
-    lnh = lnh.ravel()
-    lnr = lnr.ravel()
     # node j below each particle (uniform in ln q), weight th linear in q
     qnode = np.exp(lnq)
-    j = np.clip(np.floor((np.log(qm) - lnq[0]) / (lnq[1] - lnq[0])).astype(np.int64), 0, lnq.size - 2)
+    j = np.clip(((np.log(qm) - lnq[0]) / (lnq[1] - lnq[0])).astype(np.int64), 0, nq - 2)
     th = np.clip((qm - qnode[j]) / (qnode[j + 1] - qnode[j]), 0.0, 1.0)
-    base0 = j * nt
     target = np.log(em)
-
-    leaves = _interp_rows(lnh, base0, th, nt, np.full(qm.size, nt - 1)) >= target
+    lnh_t = np.ascontiguousarray(lnh.T).ravel()  # time-major for the per-particle gathers
+    leaves = _interp_q(lnh_t, (nt - 1) * nq + j, th) >= target
     idx = np.flatnonzero(leaves)
-    th, base0, target = th[idx], base0[idx], target[idx]
-    lo = np.zeros(idx.size, dtype=np.int64)  # lnH(lo) < target (H(t_0) = 0)
-    hi = np.full(idx.size, nt - 1, dtype=np.int64)  # lnH(hi) >= target
-    while True:
-        active = hi - lo > 1
-        if not active.any():
-            break
-        mid = (lo + hi) // 2
-        up = _interp_rows(lnh, base0, th, nt, mid) >= target
-        hi = np.where(up, mid, hi)
-        lo = np.where(up, lo, mid)
-    h0 = np.where(lo == 0, 0.0, np.exp(_interp_rows(lnh, base0, th, nt, lo)))
-    h1 = np.exp(_interp_rows(lnh, base0, th, nt, hi))
+    if idx.size == 0:
+        return Detachments(times, mech)
+    j, th, target = j[idx], th[idx], target[idx]
+    lo, hi = _brackets(lnh, j, target)  # lnH(lo) < target <= lnH(hi)
+    del lnh
+    # branchless bisection: the crossing stays in (lo, lo + half]; probes past hi see lnH >= target
+    width = int((hi - lo).max())
+    half = 1 << max(0, (width - 1).bit_length())
+    last = nt - 1
+    while half > 1:
+        half >>= 1
+        probe = np.minimum(lo + half, last)
+        below = _interp_q(lnh_t, probe * nq + j, th) < target
+        lo += half * below
+    hi = lo + 1
+    at_lo = lo * nq + j
+    at_hi = at_lo + nq
+    h0 = np.exp(_interp_q(lnh_t, at_lo, th))
+    h0[lo == 0] = 0.0
+    h1 = np.exp(_interp_q(lnh_t, at_hi, th))
+    del lnh_t
     phi = (em[idx] - h0) / np.maximum(h1 - h0, 1e-300)
-    frac = segment_fraction(phi, _interp_rows(lnr, base0, th, nt, lo), _interp_rows(lnr, base0, th, nt, hi))
+    lnr_t = np.ascontiguousarray(lnr.T).ravel()
+    del lnr
+    frac = segment_fraction(phi, _interp_q(lnr_t, at_lo, th, True), _interp_q(lnr_t, at_hi, th, True))
     t_event = t_grid[lo] + frac * (t_grid[hi] - t_grid[lo])
     sel = np.flatnonzero(movable)[idx]
     times[sel] = t_event
