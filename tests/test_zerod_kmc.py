@@ -12,7 +12,7 @@ from resusfoam import physics
 from resusfoam.errors import InputError
 from resusfoam.materials import Material, get_material
 from resusfoam.zerod.drive import Drive
-from resusfoam.zerod.kmc import KmcParams, RateModel, run_kmc, sample_population
+from resusfoam.zerod.kmc import KmcParams, RateModel, run_kmc, sample_exact, sample_population
 
 NU, RHO, G = 1.5e-5, 1.2, 9.81
 SS70 = get_material("ss70")
@@ -254,3 +254,87 @@ def test_bad_inputs() -> None:
         KmcParams(frequency=0.0)
     with pytest.raises(InputError, match="--aero-noise"):
         KmcParams(aero_noise="white")
+
+
+class _FixedBudgets:
+    """Stands in for the generator of :func:`sample_exact`: returns chosen hazard budgets E (no MC noise)."""
+
+    def __init__(self, e: np.ndarray) -> None:
+        self.e = np.asarray(e, dtype=np.float64)
+
+    def standard_exponential(self, n: int) -> np.ndarray:
+        assert n == self.e.size
+        return self.e.copy()
+
+
+def _ramp_case(m: Material, k: float, alpha: float):  # type: ignore[no-untyped-def]
+    """Rolling, no lift, no noise, constant k, u* = alpha·t: H(u; q) in closed form and by quadrature of eq. 6."""
+    from scipy import integrate
+    from scipy.special import erfcx
+
+    model = RateModel(m, physics.AIR, KmcParams(adhesion_spread=0.0, aero_noise="none", frequency=k))
+    b_per_q = 1.0 / (1.4 * m.radius * _oneill(m, 1.0) / m.contact_radius)  # y = b/u², b = q·a0/(1.4 Rp Fd(1))
+
+    def closed(u: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """(e k/alpha)[u e^{-b/u²} - sqrt(pi b) erfc(sqrt(b)/u)], written with erfcx (no cancellation)."""
+        b = q * b_per_q
+        z = np.sqrt(b) / u
+        return math.e * k / alpha * np.exp(-z * z) * np.sqrt(b) * (1.0 / z - math.sqrt(math.pi) * erfcx(z))
+
+    def quad(u: float, fa: float) -> float:
+        def rate(t: float) -> float:
+            ut = alpha * t
+            return float(physics.detachment_rate(
+                "rolling", radius=m.radius, contact_radius=m.contact_radius, adhesion_force=fa, weight=m.weight(),
+                drag=physics.drag_force(m.radius, ut), lift=0.0, frequency=k))
+        return integrate.quad(rate, 0.0, u / alpha, epsabs=0.0, epsrel=1e-12, limit=500)[0]
+
+    def invert(e: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """u* at which H(u; q) = e, by bisection of the closed form to round-off."""
+        lo, hi = np.full(e.shape, 1e-4), np.full(e.shape, 1e3)
+        for _ in range(200):
+            mid = np.sqrt(lo * hi)
+            up = closed(mid, q) >= e
+            hi, lo = np.where(up, mid, hi), np.where(up, lo, mid)
+        return np.sqrt(lo * hi)
+
+    return model, closed, quad, invert
+
+
+@pytest.mark.parametrize("u_max,grid_points", [(1.5, 2000), (1.5, 51), (25.0, 2000), (25.0, 51), (250.0, 2000)])
+def test_exact_sampler_inverts_the_analytic_hazard_on_any_grid(u_max: float, grid_points: int) -> None:
+    """Per-particle release u* for given budgets E against the analytic inversion: u*50 bias < 0.05 %.
+
+    Deterministic (E is given, not drawn). Before the segments were inverted exactly, u*50 was 2.3 % early with
+    50 intervals up to 1.5 m/s and 87 % early with 125 mm/s intervals (u_max 250 m/s, the default grid).
+    """
+    from scipy import optimize
+
+    m, k, alpha = GLASS72, 100.0, 0.01
+    model, closed, quad, invert = _ramp_case(m, k, alpha)
+    q0 = m.mean_adhesion_force + model.weight
+    # u*50 from the quadrature of the physics law (independent of RateModel), and the closed form agrees
+    u50 = optimize.brentq(lambda u: quad(u, m.mean_adhesion_force) - math.log(2.0), 0.05, 1.0, xtol=1e-14)
+    assert float(closed(np.array(u50), np.array(q0))) == pytest.approx(math.log(2.0), rel=1e-9)
+    p = np.linspace(0.0005, 0.9995, 2000)
+    e = np.concatenate(([math.log(2.0)], -np.log1p(-p)))
+    drive = Drive.ramp(alpha, u_max)
+    det = sample_exact(model, drive, np.full(e.size, q0), _FixedBudgets(e), grid_points=grid_points)  # type: ignore[arg-type]
+    u_got = drive.u_tau_at(det.time)
+    assert abs(u_got[0] / u50 - 1.0) < 5e-4  # u*50
+    assert np.all(np.isfinite(det.time))
+    np.testing.assert_allclose(u_got, invert(e, np.full(e.size, q0)), rtol=5e-4)
+
+
+def test_exact_sampler_inverts_the_analytic_hazard_across_adhesion() -> None:
+    """Polydisperse (q between table nodes) at u*max = 25 m/s: every release u* within 0.05 % of the analytic one."""
+    m, k, alpha = GLASS72, 100.0, 0.01
+    model, _, _, invert = _ramp_case(m, k, alpha)
+    rng = np.random.Generator(np.random.PCG64(11))
+    n = 4000
+    q = (m.mean_adhesion_force * np.exp(rng.normal(0.0, 1.0, n))) + model.weight
+    e = rng.standard_exponential(n)
+    drive = Drive.ramp(alpha, 25.0)
+    det = sample_exact(model, drive, q, _FixedBudgets(e))  # type: ignore[arg-type]
+    assert np.all(np.isfinite(det.time))
+    np.testing.assert_allclose(drive.u_tau_at(det.time), invert(e, q), rtol=5e-4)

@@ -30,11 +30,12 @@ def segment_hazard(lnr0: NDArray[np.float64], lnr1: NDArray[np.float64], dt: NDA
     """ΔH [-] of log-linear segments from ln r0 to ln r1 [ln(1/s)] over ``dt`` [s] (broadcast; -inf = zero rate)."""
     lnr0 = np.asarray(lnr0, dtype=np.float64)
     lnr1 = np.asarray(lnr1, dtype=np.float64)
+    shape = np.broadcast_shapes(lnr0.shape, lnr1.shape, np.shape(dt))
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        top = np.maximum(lnr0, lnr1)
-        a = lnr1 - lnr0
+        top = np.maximum(lnr0, lnr1, out=np.empty(shape))
+        a = np.subtract(lnr1, lnr0, out=np.empty(shape))
         np.abs(a, out=a)
-        f = np.negative(a)
+        f = np.negative(a, out=np.empty(shape))
         np.expm1(f, out=f)
         np.negative(f, out=f)
         f /= a  # (1 - e^{-a})/a: nan at a = 0 and where both ends are zero, 0 at a = inf
@@ -55,9 +56,10 @@ def segment_fraction(
 
     Exact inverse of :func:`segment_hazard`: the hazard of [0, s] is ``phi`` times that of the whole segment.
     """
-    phi = np.clip(np.asarray(phi, dtype=np.float64), 0.0, 1.0)
-    lnr0 = np.asarray(lnr0, dtype=np.float64)
-    lnr1 = np.asarray(lnr1, dtype=np.float64)
+    b = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (phi, lnr0, lnr1)))
+    shape = b[0].shape
+    phi, lnr0, lnr1 = (np.ravel(v) for v in b)
+    phi = np.clip(phi, 0.0, 1.0)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         x = lnr1 - lnr0
         g = np.minimum(x, _STEEP)
@@ -71,7 +73,7 @@ def segment_fraction(
             k = np.flatnonzero(odd)
             g[k] = _odd_fraction(phi[k], lnr0[k], lnr1[k])
         np.clip(g, 0.0, 1.0, out=g)
-    return g
+    return g.reshape(shape)
 
 
 def _odd_fraction(phi: NDArray[np.float64], lnr0: NDArray[np.float64], lnr1: NDArray[np.float64]) -> NDArray[np.float64]:
