@@ -276,6 +276,15 @@ class RateModel:
 
         -inf where the rate is exactly zero (no driving force or no frequency at u* = 0).
         """
+        return self.log_rate_tables(u, q, keep_mechanisms=False)[0]
+
+    def log_rate_tables(
+        self, u: NDArray[np.float64], q: NDArray[np.float64], keep_mechanisms: bool = True
+    ) -> tuple[NDArray[np.float64], list[NDArray[np.float64]]]:
+        """(ln total rate, [ln rate of each mechanism]) [ln(1/s)], each (len(q), len(u)) (see :meth:`log_rate_table`).
+
+        With one mechanism the list holds the total itself; ``keep_mechanisms=False`` returns an empty list.
+        """
         u = np.asarray(u, dtype=np.float64)
         q = np.asarray(q, dtype=np.float64)
         with np.errstate(divide="ignore"):
@@ -285,23 +294,26 @@ class RateModel:
         for m in range(d.shape[0]):
             inv_d = np.full(u.shape, np.inf)
             np.divide(self.c[m], d[m], out=inv_d, where=d[m] > 0.0)
-            logs.append(self.log_shape(q[:, None] * inv_d[None, :]))
+            lg = self.log_shape(q[:, None] * inv_d[None, :])
+            lg += lnk[None, :]
+            logs.append(lg)
         if len(logs) == 1:
-            out = logs[0]
-        else:  # ln sum_m exp(.), shifted by the largest (no underflow); all -inf stays -inf
-            out = np.maximum.reduce(logs)
-            total = np.zeros_like(out)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                for lg in logs:
-                    lg -= out
+            return logs[0], (logs if keep_mechanisms else [])
+        # ln sum_m exp(.), shifted by the largest (no underflow); all -inf stays -inf
+        top = np.maximum.reduce(logs)
+        total = np.zeros_like(top)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            for lg in logs:
+                if keep_mechanisms:
+                    total += np.exp(lg - top)
+                else:
+                    lg -= top
                     np.exp(lg, out=lg)
                     total += lg
-                np.log(total, out=total)
-            total += out
-            out = total
-            out[np.isnan(out)] = -np.inf
-        out += lnk[None, :]
-        return out
+            np.log(total, out=total)
+        total += top
+        total[np.isnan(total)] = -np.inf
+        return total, (logs if keep_mechanisms else [])
 
     def shape_upper_bound(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """A rigorous upper bound of G(y) (G itself, or the exact annealed G at the tabulated node below y)."""
@@ -476,19 +488,22 @@ def _interp_q(
     return out
 
 
-#: levels of ln E per unit of ln E used to bracket each particle's interval before the bisection
-_LEVELS_PER_UNIT: float = 64.0
+#: levels per unit of ln E at which each q row's crossing time is tabulated (to place each particle)
+_LEVELS_PER_UNIT: float = 16.0
 
 
-def _brackets(
-    lnh: NDArray[np.float64], j: NDArray[np.int64], target: NDArray[np.float64]
-) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Time-node brackets (lo, hi) with ln H(lo) < target <= ln H(hi) for particles between q nodes j, j + 1.
+def _locate(
+    lnh: NDArray[np.float64], lnh_t: NDArray[np.float64], j: NDArray[np.int64], th: NDArray[np.float64],
+    target: NDArray[np.float64],
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
+    """Interval of each particle: (lo, ln H(lo), ln H(lo + 1)) with ln H(lo) < target <= ln H(lo + 1).
 
-    ``lnh`` is (nq, nt), non-decreasing along t and non-increasing along q, so the interpolated ln H of a
-    particle lies between rows j + 1 and j: it reaches ``target`` no earlier than row j and no later than row
-    j + 1. With the crossings C[j, l] of each row at levels ℓ_l bracketing ``target`` (tabulated by one
-    searchsorted per row), lo = C[j, l] - 1 and hi = C[j + 1, l + 1] are valid and a few nodes apart.
+    ``lnh`` is (nq, nt) (``lnh_t`` the same, time-major and flat), non-decreasing along t and non-increasing
+    along q, so the interpolated ln H of a particle between rows j and j + 1 reaches ``target`` no earlier
+    than row j and no later than row j + 1. Each row's crossing of levels ℓ_l is tabulated once (integer node
+    C and fractional position P, one searchsorted per row). A particle's node is first guessed by bilinear
+    interpolation of P in (level, q) and checked with two probes, which also give ln H at both ends; the few
+    guesses that miss are found by bisection inside the bracket [C[j, l] - 1, C[j + 1, l + 1]], which is valid.
     """
     nq, nt = lnh.shape
     t_lo, t_hi = float(target.min()), float(target.max())
@@ -496,13 +511,57 @@ def _brackets(
     step = max(t_hi - t_lo, 1e-12) / (nl - 2)
     levels = t_lo + step * np.arange(nl)
     cross = np.empty((nq, nl), dtype=np.int64)
-    for r in range(nq):
-        cross[r] = np.searchsorted(lnh[r], levels, side="left")
-    cross = cross.ravel()
-    lvl = np.clip(((target - t_lo) / step).astype(np.int64), 0, nl - 2)
-    lo = np.maximum(cross[j * nl + lvl] - 1, 0)
-    hi = np.minimum(cross[(j + 1) * nl + lvl + 1], nt - 1)
-    return lo, np.maximum(hi, lo + 1)
+    pos = np.empty((nq, nl))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for r in range(nq):
+            row = lnh[r]
+            c = np.searchsorted(row, levels, side="left")
+            cross[r] = c
+            i0 = np.clip(c - 1, 0, nt - 2)
+            a = row[i0]
+            pos[r] = i0 + (levels - a) / (row[i0 + 1] - a)
+    np.nan_to_num(pos, copy=False, nan=0.0, posinf=nt - 1.0, neginf=0.0)
+    np.clip(pos, 0.0, nt - 1.0, out=pos)
+    cross, pos = cross.ravel(), pos.ravel()
+    u = (target - t_lo) / step
+    lvl = np.clip(u.astype(np.int64), 0, nl - 2)
+    u -= lvl
+    k0 = j * nl + lvl
+    p0, p1 = pos[k0], pos[k0 + 1]
+    p1 -= p0
+    p1 *= u
+    p0 += p1  # row j at the particle's level
+    k0 += nl
+    p2, p3 = pos[k0], pos[k0 + 1]
+    p3 -= p2
+    p3 *= u
+    p2 += p3  # row j + 1
+    p2 -= p0
+    p2 *= th
+    p0 += p2
+    lo = np.minimum(p0.astype(np.int64), nt - 2)
+    del p0, p1, p2, p3, u
+    at = lo * nq + j
+    h_lo = _interp_q(lnh_t, at, th)
+    h_hi = _interp_q(lnh_t, at + nq, th)
+    miss = np.flatnonzero(~((h_lo < target) | (lo == 0)) | (h_hi < target))
+    if miss.size:
+        jm, tm, xm, lm = j[miss], th[miss], target[miss], lo[miss]
+        early = h_lo[miss] >= xm  # the crossing is at or before the guess
+        k = jm * nl + lvl[miss]
+        b_lo = np.where(early, np.maximum(cross[k] - 1, 0), lm + 1)
+        b_hi = np.where(early, lm, np.minimum(cross[k + nl + 1], nt - 1))
+        b_lo = np.minimum(b_lo, b_hi - 1)
+        # branchless bisection: the crossing stays in (b_lo, b_lo + half]; probes past b_hi see ln H >= target
+        half = 1 << max(0, int((b_hi - b_lo).max() - 1).bit_length())
+        while half > 1:
+            half >>= 1
+            probe = np.minimum(b_lo + half, nt - 1)
+            b_lo += half * (_interp_q(lnh_t, probe * nq + jm, tm) < xm)
+        lo[miss] = b_lo
+        h_lo[miss] = _interp_q(lnh_t, b_lo * nq + jm, tm)
+        h_hi[miss] = _interp_q(lnh_t, (b_lo + 1) * nq + jm, tm)
+    return lo, h_lo, h_hi
 
 
 def sample_exact(
@@ -534,7 +593,8 @@ def sample_exact(
     nt = t_grid.size
     lnq = _lnq_grid(qm, n, nt)
     nq = lnq.size
-    lnr = model.log_rate_table(drive.u_tau_at(t_grid), np.exp(lnq))  # (nq, nt)
+    several = u_mech is not None
+    lnr, lnr_m = model.log_rate_tables(drive.u_tau_at(t_grid), np.exp(lnq), keep_mechanisms=several)  # (nq, nt)
     lnh = cumulative_hazard_log(lnr, t_grid)
     np.maximum(lnh, 1e-300, out=lnh)
     np.log(lnh, out=lnh)
@@ -549,28 +609,19 @@ def sample_exact(
     if idx.size == 0:
         return Detachments(times, mech)
     j, th, target = j[idx], th[idx], target[idx]
-    lo, hi = _brackets(lnh, j, target)  # lnH(lo) < target <= lnH(hi)
-    del lnh
-    # branchless bisection: the crossing stays in (lo, lo + half]; probes past hi see lnH >= target
-    width = int((hi - lo).max())
-    half = 1 << max(0, (width - 1).bit_length())
-    last = nt - 1
-    while half > 1:
-        half >>= 1
-        probe = np.minimum(lo + half, last)
-        below = _interp_q(lnh_t, probe * nq + j, th) < target
-        lo += half * below
+    lo, h0, h1 = _locate(lnh, lnh_t, j, th, target)  # lnH(lo) < target <= lnH(lo + 1)
+    del lnh, lnh_t
     hi = lo + 1
     at_lo = lo * nq + j
     at_hi = at_lo + nq
-    h0 = np.exp(_interp_q(lnh_t, at_lo, th))
+    np.exp(h0, out=h0)
     h0[lo == 0] = 0.0
-    h1 = np.exp(_interp_q(lnh_t, at_hi, th))
-    del lnh_t
+    np.exp(h1, out=h1)
     phi = (em[idx] - h0) / np.maximum(h1 - h0, 1e-300)
     lnr_t = np.ascontiguousarray(lnr.T).ravel()
     del lnr
     frac = segment_fraction(phi, _interp_q(lnr_t, at_lo, th, True), _interp_q(lnr_t, at_hi, th, True))
+    del lnr_t
     t_event = t_grid[lo] + frac * (t_grid[hi] - t_grid[lo])
     sel = np.flatnonzero(movable)[idx]
     times[sel] = t_event
@@ -578,7 +629,18 @@ def sample_exact(
     if u_mech is None:
         mech[sel] = codes[0]
     else:
-        r = model.rates(drive.u_tau_at(t_event), q[sel])
+        # rate of each mechanism at the event, log-linear in time like the total (tabulated, rel. error ~1e-5)
+        r = np.empty((len(lnr_m), sel.size))
+        with np.errstate(invalid="ignore"):
+            for m, table in enumerate(lnr_m):
+                table_t = np.ascontiguousarray(table.T).ravel()
+                a = _interp_q(table_t, at_lo, th, True)
+                b = _interp_q(table_t, at_hi, th, True)
+                b -= a
+                b *= frac
+                b += a
+                np.exp(b, out=r[m])
+        r[np.isnan(r)] = 0.0
         mech[sel] = codes[_pick_mechanism(r, u_mech[sel])]
     return Detachments(times, mech)
 
