@@ -17,11 +17,16 @@ of mechanism m (a0, mu_s or 1), ``D_m(u*)`` its driving term at X = 1 and ``G(y)
 Samplers
 --------
 ``exact`` (:func:`sample_exact`): particle p detaches at the time where its cumulative hazard
-``H_p(t) = ∫ r_p dt`` reaches ``E_p = -ln ξ_p`` (ξ_p uniform). H(t; q) is tabulated once on a time grid shared by
-all particles (every drive node is a grid node) × a log-spaced grid of q, integrating the rate exactly for a
-rate that is log-linear on each interval; each particle is then located by a vectorised bisection of
-``ln H`` (linear in ln q between the two nodes bracketing its q) over the time grid. No per-event Python loop.
-With ``mechanism='all'`` the mechanism that fired is drawn with probability r_m/sum r at the detachment time.
+``H_p(t) = ∫ r_p dt`` reaches ``E_p = -ln ξ_p`` (ξ_p uniform). ln r(t; q) and H(t; q) are tabulated once on a
+time grid shared by all particles (every drive node is a grid node, and intervals where ln r changes by more
+than :data:`MAX_LNRATE_STEP` are cut, where particles can leave) × a log-spaced grid of q. On each interval the
+rate is log-linear, r = r0·e^{λs}; H is integrated exactly for it (:func:`~.hazard.segment_hazard`) and the
+particle's release inside its interval inverts it exactly, s = ln(1 + λ(E − H0)/r0)/λ
+(:func:`~.hazard.segment_fraction`), so accuracy does not depend on the grid size or on the u* range. Between two
+q nodes ln H and ln r are interpolated linearly in q. Each particle's interval is guessed from tabulated
+crossings of the two q rows and checked by two probes (bisection for the few misses). No per-event Python loop.
+With ``mechanism='all'`` the mechanism that fired is drawn with probability r_m/sum r at the detachment time
+(r_m interpolated from per-mechanism tables like the total).
 
 ``bkl`` (:func:`sample_bkl`): the review's KMC, eqs. 1–2: with total rate R the next event comes after
 Δt = -ln ξ / R and the particle that moves is chosen with probability r_i / R. Rates change with time, so this is
@@ -801,8 +806,9 @@ def run_kmc(
 
     Random numbers are drawn in a fixed order (adhesion, aerodynamic factor, then the sampler's), so the same
     seed gives identical output. ``output_times`` [s] (default: ``output_points`` equally spaced times over the
-    drive) are where the curves are reported. ``grid_points``: time-grid size of the exact sampler;
-    ``bkl_windows``: thinning windows of the bkl sampler (both also include every drive node).
+    drive) are where the curves are reported. ``grid_points``: initial time-grid size of the exact sampler (it is
+    refined where the rate changes fast, so results hardly depend on it); ``bkl_windows``: thinning windows of
+    the bkl sampler (both also include every drive node).
     """
     params = params or KmcParams()
     n = int(particles)
