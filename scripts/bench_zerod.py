@@ -1,25 +1,42 @@
 #!/usr/bin/env python3
 """Benchmark of the 0D KMC samplers (not a test). Prints, in one run:
 
-1. wall time of the exact sampler with N = 1e6 particles over a full ramp (target <= 1 s);
-2. exact vs bkl at N = 1e4 over the same ramp, as a speed ratio (target >= 100x), with their agreement.
+1. wall time of the exact sampler with N = 1e6 particles over a full ramp, for the quenched (default) and the
+   annealed case, their ratio, and - with --baseline-lib - the same timings of another version of the package
+   (e.g. the previous commit) measured in the same run, alternating, and the ratio current/baseline per case;
+   targets: quenched <= 0.5 s, annealed <= 0.6 s;
+2. exact vs bkl at N = 1e4 over the same ramp, as a speed ratio, with their agreement (--skip-bkl to omit).
 
-Case: glass72 (Table 1), default model (rolling, eq. 6, k = 100 Hz, sigma_lnFa = 1, quenched aero cv 0.2, no lift),
-ramp u* = 0.01 m/s2 * t up to 1.5 m/s (150 s; everything is released). Timings are best-of-n wall times of
-``run_kmc`` (population sampling + sampler + curve assembly). Usage: python scripts/bench_zerod.py [--repeat R]
+Case: glass72 (Table 1), ramp u* = 0.01 m/s2 * t up to 1.5 m/s (150 s; everything is released). Quenched: the
+default model (rolling, eq. 6, k = 100 Hz, sigma_lnFa = 1, quenched aero cv 0.2, no lift). Annealed: annealed
+aero noise, all three mechanisms, Hall lift. Timings are best-of-R wall times of ``run_kmc`` (population
+sampling + sampler + curve assembly), each in a fresh process after a warm-up run; with a baseline, the
+current and baseline processes alternate for --rounds rounds, so both see the same machine load (the machine
+may be shared: compare the ratios, not the absolute times).
+
+Baseline: a copy of another version's ``lib`` directory, e.g.
+    git archive HEAD~3 lib | tar -x -C /tmp/base && python scripts/bench_zerod.py --baseline-lib /tmp/base/lib
 """
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
+import statistics
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from resusfoam.materials import get_material
-from resusfoam.zerod.drive import Drive
-from resusfoam.zerod.kmc import KmcParams, run_kmc
+CASES = {
+    "quenched": ("default (quenched)", {}),
+    "annealed": ("annealed, all mechanisms, hall lift", {"aero_noise": "annealed", "mechanism": "all", "lift": "hall"}),
+}
+TARGETS = {"quenched": 0.5, "annealed": 0.6}
+PARTICLES = 1_000_000
 
 
 def best_time(fn, repeat: int) -> tuple[float, object]:  # type: ignore[no-untyped-def]
@@ -36,34 +53,106 @@ def u50(res) -> float:  # type: ignore[no-untyped-def]
     return float(np.interp(0.5, res.fraction_remaining[::-1], res.u_tau[::-1]))
 
 
+def _setup():  # type: ignore[no-untyped-def]
+    from resusfoam.materials import get_material
+    from resusfoam.zerod.drive import Drive
+
+    return get_material("glass72"), Drive.ramp(0.01, 1.5)
+
+
+def worker(case: str, repeat: int) -> None:
+    """Time one case in this process (whichever resusfoam is on sys.path) and print one JSON line."""
+    from resusfoam.zerod.kmc import KmcParams, run_kmc
+
+    material, drive = _setup()
+    params = KmcParams(**CASES[case][1])
+    run_kmc(drive, material, params, particles=1000, seed=0)  # warm-up (imports, cached tables)
+    t, res = best_time(lambda: run_kmc(drive, material, params, particles=PARTICLES, seed=1), repeat)
+    print(json.dumps({"time": t, "u50": u50(res), "remaining": int(res.remaining[-1])}))
+
+
+def _spawn(case: str, repeat: int, lib: str) -> dict:  # type: ignore[type-arg]
+    env = dict(os.environ, PYTHONPATH=lib)
+    out = subprocess.run([sys.executable, __file__, "--worker", case, "--repeat", str(repeat)], env=env,
+                         check=True, capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def timings(repeat: int, rounds: int, baseline: str | None) -> None:
+    import resusfoam
+
+    current = str(Path(resusfoam.__file__).resolve().parent.parent)
+    libs = {"current": current} if baseline is None else {"current": current, "baseline": str(Path(baseline).resolve())}
+    runs: dict[str, dict[str, list[dict]]] = {c: {k: [] for k in libs} for c in CASES}  # type: ignore[type-arg]
+    for _ in range(rounds):
+        for case in CASES:
+            for key, lib in libs.items():
+                runs[case][key].append(_spawn(case, repeat, lib))
+    print(f"N = 1e6, full ramp: best of {repeat} per process, {rounds} round(s)"
+          + (", current and baseline alternating" if baseline else "") + "; times in s")
+    for key, lib in libs.items():
+        print(f"  {key}: {lib}")
+    head = f"  {'case':38s} {'current':>8s}"
+    if baseline:
+        head += f" {'baseline':>9s}  {'current/baseline: median (per round)':38s}"
+    print(head + f" {'target':>8s}  u*50 [m/s] (current{', baseline' if baseline else ''})")
+    best = {c: {k: min(r["time"] for r in runs[c][k]) for k in libs} for c in CASES}
+    for case, (label, _) in CASES.items():
+        line = f"  {label:38s} {best[case]['current']:8.3f}"
+        if baseline:
+            ratios = [a["time"] / b["time"] for a, b in zip(runs[case]["current"], runs[case]["baseline"])]
+            per = f"{statistics.median(ratios):.2f}x ({', '.join(f'{r:.2f}' for r in ratios)})"
+            line += f" {best[case]['baseline']:9.3f}  {per:38s}"
+        ok = "ok" if best[case]["current"] <= TARGETS[case] else "MISSED"
+        u = ", ".join(f"{runs[case][k][0]['u50']:.4f}" for k in libs)
+        print(line + f" <= {TARGETS[case]:.1f} {ok:6s}  {u}")
+    for key in libs:
+        ratios = [a["time"] / q["time"] for a, q in zip(runs["annealed"][key], runs["quenched"][key])]
+        print(f"  annealed/quenched ({key}): {statistics.median(ratios):.2f} "
+              f"(per round: {', '.join(f'{r:.2f}' for r in ratios)})")
+
+
+def exact_vs_bkl(repeat: int) -> None:
+    from resusfoam.zerod.kmc import KmcParams, run_kmc
+
+    material, drive = _setup()
+    for case, (label, kw) in CASES.items():
+        params = KmcParams(**kw)
+        run_kmc(drive, material, params, particles=1000, seed=0)
+        t_ex, ex = best_time(lambda: run_kmc(drive, material, params, particles=10_000, seed=2), max(repeat, 5))
+        t_bkl, bkl = best_time(
+            lambda: run_kmc(drive, material, params, particles=10_000, seed=3, method="bkl"), repeat)
+        diff = float(np.abs(ex.fraction_remaining - bkl.fraction_remaining).max())
+        print(f"[{label}] N=1e4: exact {t_ex * 1e3:.1f} ms, bkl {t_bkl * 1e3:.1f} ms -> speed ratio "
+              f"{t_bkl / t_ex:.1f}x; u50 exact {u50(ex):.4f}, bkl {u50(bkl):.4f} m/s, "
+              f"max |f_exact - f_bkl| = {diff:.4f}")
+        if case == "quenched":
+            t5e, _ = best_time(lambda: run_kmc(drive, material, params, particles=100_000, seed=4), repeat)
+            t5b, _ = best_time(lambda: run_kmc(drive, material, params, particles=100_000, seed=5, method="bkl"), 1)
+            print(f"[{label}] N=1e5 (scaling): exact {t5e * 1e3:.1f} ms, bkl {t5b * 1e3:.1f} ms -> {t5b / t5e:.1f}x")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeat", type=int, default=3, help="repetitions per timing, best kept (default: 3)")
+    ap.add_argument("--rounds", type=int, default=3, help="processes per case and version (default: 3)")
+    ap.add_argument("--baseline-lib", metavar="DIR", help="lib directory of another resusfoam version to compare")
+    ap.add_argument("--skip-bkl", action="store_true", help="omit the exact vs bkl comparison")
+    ap.add_argument("--worker", choices=list(CASES), help=argparse.SUPPRESS)
     args = ap.parse_args()
-    material = get_material("glass72")
-    drive = Drive.ramp(0.01, 1.5)
+    if args.worker:
+        worker(args.worker, args.repeat)
+        return
+    material, drive = _setup()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"bench_zerod: python {platform.python_version()}, numpy {np.__version__}, {os.cpu_count()} CPU(s), "
           f"load average {load:.2f} at start")
     print(f"case: glass72, {drive.describe()}")
-    cases = {"default (quenched)": KmcParams(), "annealed, all mechanisms, hall lift":
-             KmcParams(aero_noise="annealed", mechanism="all", lift="hall")}
-    for label, params in cases.items():
-        run_kmc(drive, material, params, particles=1000, seed=0)  # warm-up (imports, cached tables)
-        t_big, big = best_time(lambda: run_kmc(drive, material, params, particles=1_000_000, seed=1), args.repeat)
-        t_ex, ex = best_time(lambda: run_kmc(drive, material, params, particles=10_000, seed=2), max(args.repeat, 5))
-        t_bkl, bkl = best_time(
-            lambda: run_kmc(drive, material, params, particles=10_000, seed=3, method="bkl"), args.repeat)
-        diff = float(np.abs(ex.fraction_remaining - bkl.fraction_remaining).max())
-        print(f"[{label}]")
-        print(f"  exact N=1e6 full ramp: {t_big:.3f} s (target <= 1 s); 50% released at u* = {u50(big):.4f} m/s, "
-              f"{big.remaining[-1]} remain")
-        print(f"  N=1e4: exact {t_ex * 1e3:.1f} ms, bkl {t_bkl * 1e3:.1f} ms -> speed ratio {t_bkl / t_ex:.1f}x "
-              f"(target >= 100x); u50 exact {u50(ex):.4f}, bkl {u50(bkl):.4f} m/s, max |f_exact - f_bkl| = {diff:.4f}")
-        if label.startswith("default"):
-            t5e, _ = best_time(lambda: run_kmc(drive, material, params, particles=100_000, seed=4), args.repeat)
-            t5b, _ = best_time(lambda: run_kmc(drive, material, params, particles=100_000, seed=5, method="bkl"), 1)
-            print(f"  N=1e5 (scaling): exact {t5e * 1e3:.1f} ms, bkl {t5b * 1e3:.1f} ms -> {t5b / t5e:.1f}x")
+    timings(args.repeat, args.rounds, args.baseline_lib)
+    if not args.skip_bkl:
+        exact_vs_bkl(args.repeat)
+    if hasattr(os, "getloadavg"):
+        print(f"load average {os.getloadavg()[0]:.2f} at end")
 
 
 if __name__ == "__main__":

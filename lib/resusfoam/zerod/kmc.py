@@ -381,9 +381,14 @@ def _pick_mechanism(rates: NDArray[np.float64], uniform: NDArray[np.float64]) ->
     """Index m with probability rates[m]/sum (rates shape (M, n))."""
     if rates.shape[0] == 1:
         return np.zeros(rates.shape[1], dtype=np.int8)
-    cum = np.cumsum(rates, axis=0)
-    u = uniform * cum[-1]
-    return np.minimum((cum <= u[None, :]).sum(axis=0), rates.shape[0] - 1).astype(np.int8)
+    x = rates.sum(axis=0)
+    x *= uniform
+    acc = rates[0].copy()
+    out = (acc <= x).view(np.int8)  # number of partial sums <= x, over the first M - 1
+    for m in range(1, rates.shape[0] - 1):
+        acc += rates[m]
+        out += (acc <= x).view(np.int8)
+    return out
 
 
 def _mechanism_codes(model: RateModel) -> NDArray[np.int8]:
