@@ -20,6 +20,8 @@ from numpy.typing import NDArray
 
 __all__ = ["cumulative_hazard", "cumulative_hazard_log", "segment_fraction", "segment_hazard"]
 
+#: cells per block of the row-blocked table computations (a few hundred kB per temporary)
+CHUNK_CELLS: int = 1 << 16
 #: |x| below which the log-linear segment is treated as constant (relative error ~|x|/2 of 1e-12, i.e. none)
 _FLAT = 1e-12
 #: x above which log1p(φ·expm1(x)) is rewritten as x + ln(φ + (1 − φ)e^{−x}) to avoid overflow
@@ -98,10 +100,16 @@ def cumulative_hazard_log(lnrate: NDArray[np.float64], time: NDArray[np.float64]
     """
     lnrate = np.asarray(lnrate, dtype=np.float64)
     dt = np.diff(np.asarray(time, dtype=np.float64))
-    inc = segment_hazard(lnrate[..., :-1], lnrate[..., 1:], dt)
     h = np.empty(lnrate.shape)
-    h[..., 0] = 0.0
-    np.cumsum(inc, axis=-1, out=h[..., 1:])
+    rows = lnrate.reshape(-1, lnrate.shape[-1]) if lnrate.ndim > 1 else lnrate[None, :]
+    out = h.reshape(rows.shape)
+    out[:, 0] = 0.0
+    # blocks of rows small enough for the cache: large fresh temporaries cost more in page faults than in flops
+    block = max(1, CHUNK_CELLS // max(rows.shape[1], 1))
+    for r in range(0, rows.shape[0], block):
+        part = rows[r:r + block]
+        inc = segment_hazard(part[:, :-1], part[:, 1:], dt)
+        np.cumsum(inc, axis=-1, out=out[r:r + block, 1:])
     return h
 
 

@@ -25,8 +25,7 @@ particle's release inside its interval inverts it exactly, s = ln(1 + λ(E − H
 (:func:`~.hazard.segment_fraction`), so accuracy does not depend on the grid size or on the u* range. Between two
 q nodes ln H and ln r are interpolated linearly in q. Each particle's interval is guessed from tabulated
 crossings of the two q rows and checked by two probes (bisection for the few misses). No per-event Python loop.
-With ``mechanism='all'`` the mechanism that fired is drawn with probability r_m/sum r at the detachment time
-(r_m interpolated from per-mechanism tables like the total).
+With ``mechanism='all'`` the mechanism that fired is drawn with probability r_m/sum r at the detachment time.
 
 ``bkl`` (:func:`sample_bkl`): the review's KMC, eqs. 1–2: with total rate R the next event comes after
 Δt = -ln ξ / R and the particle that moves is chosen with probability r_i / R. Rates change with time, so this is
@@ -57,7 +56,7 @@ from ..errors import InputError, require_positive
 from ..materials import Material
 from ..physics import AIR, Fluid
 from .drive import Drive
-from .hazard import cumulative_hazard_log, segment_fraction
+from .hazard import CHUNK_CELLS, cumulative_hazard_log, segment_fraction
 
 __all__ = [
     "AERO_NOISE",
@@ -281,44 +280,38 @@ class RateModel:
 
         -inf where the rate is exactly zero (no driving force or no frequency at u* = 0).
         """
-        return self.log_rate_tables(u, q, keep_mechanisms=False)[0]
-
-    def log_rate_tables(
-        self, u: NDArray[np.float64], q: NDArray[np.float64], keep_mechanisms: bool = True
-    ) -> tuple[NDArray[np.float64], list[NDArray[np.float64]]]:
-        """(ln total rate, [ln rate of each mechanism]) [ln(1/s)], each (len(q), len(u)) (see :meth:`log_rate_table`).
-
-        With one mechanism the list holds the total itself; ``keep_mechanisms=False`` returns an empty list.
-        """
         u = np.asarray(u, dtype=np.float64)
         q = np.asarray(q, dtype=np.float64)
         with np.errstate(divide="ignore"):
             lnk = np.log(np.asarray(self.frequency(u), dtype=np.float64))
         d = self.driving(u)  # (M, T)
-        logs = []
-        for m in range(d.shape[0]):
-            inv_d = np.full(u.shape, np.inf)
-            np.divide(self.c[m], d[m], out=inv_d, where=d[m] > 0.0)
-            lg = self.log_shape(q[:, None] * inv_d[None, :])
-            lg += lnk[None, :]
-            logs.append(lg)
-        if len(logs) == 1:
-            return logs[0], (logs if keep_mechanisms else [])
-        # ln sum_m exp(.), shifted by the largest (no underflow); all -inf stays -inf
-        top = np.maximum.reduce(logs)
-        total = np.zeros_like(top)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            for lg in logs:
-                if keep_mechanisms:
-                    total += np.exp(lg - top)
-                else:
+        inv_d = np.full(d.shape, np.inf)
+        np.divide(self.c[:, None], d, out=inv_d, where=d > 0.0)
+        total = np.empty((q.size, u.size))
+        # blocks of q rows: small temporaries (large fresh ones cost more in page faults than in flops)
+        block = max(1, CHUNK_CELLS // max(u.size, 1))
+        for r0 in range(0, q.size, block):
+            rows = slice(r0, r0 + block)
+            logs = [self.log_shape(q[rows, None] * inv_d[m][None, :]) for m in range(d.shape[0])]
+            if len(logs) == 1:
+                total[rows] = logs[0]
+                continue
+            # ln sum_m exp(.), shifted by the largest (no underflow); all -inf stays -inf
+            top = logs[0].copy()
+            for lg in logs[1:]:
+                np.maximum(top, lg, out=top)
+            acc = np.zeros_like(top)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                for lg in logs:
                     lg -= top
                     np.exp(lg, out=lg)
-                    total += lg
-            np.log(total, out=total)
-        total += top
-        total[np.isnan(total)] = -np.inf
-        return total, (logs if keep_mechanisms else [])
+                    acc += lg
+                np.log(acc, out=acc)
+            acc += top
+            acc[np.isnan(acc)] = -np.inf
+            total[rows] = acc
+        total += lnk[None, :]
+        return total
 
     def shape_upper_bound(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """A rigorous upper bound of G(y) (G itself, or the exact annealed G at the tabulated node below y)."""
@@ -409,7 +402,7 @@ MAX_LNRATE_STEP: float = 0.1
 #: cap on the time nodes the refinement may add (beyond it the step above is relaxed uniformly)
 MAX_REFINED_NODES: int = 50_000
 #: q nodes used to decide the refinement (ln r is smooth in q; the table itself uses :func:`_lnq_grid`)
-_REFINE_Q_NODES: int = 33
+_REFINE_Q_NODES: int = 17
 #: refinement passes, and parts an interval may be cut into per pass
 _REFINE_PASSES: int = 6
 _MAX_PARTS: int = 256
@@ -442,21 +435,27 @@ def _refined_grid(
     Only intervals where some particle can leave count: those where, for some q node, the hazard reaches
     ``h_lo`` by the interval's end and is still below ``h_hi`` at its start. Each such interval is cut into
     equal parts (u* stays linear on each; at most 256 per pass, so a jump from a zero rate is resolved
-    geometrically), repeated until no interval needs cutting (at most 6 passes). At most
+    geometrically); the parts are checked again (rates at the new nodes only), at most 6 passes. At most
     :data:`MAX_REFINED_NODES` nodes are added: beyond that the step is relaxed uniformly, so the cost is bounded.
     """
     q = np.exp(lnq)
-    t = t_grid
+    lnr = model.log_rate_table(drive.u_tau_at(t_grid), q)  # (Q, T)
+    h = cumulative_hazard_log(lnr, t_grid)
+    relevant = (h[:, 1:] >= h_lo) & (h[:, :-1] <= h_hi)  # (Q, T - 1), per q node and interval
+    del h
+    ta, tb = t_grid[:-1], t_grid[1:]
+    la, lb = lnr[:, :-1], lnr[:, 1:]
+    shortest = 1e-12 * max(float(t_grid[-1] - t_grid[0]), 1e-300)
+    new_nodes: list[NDArray[np.float64]] = []
     added = 0
     for _ in range(_REFINE_PASSES):
-        lnr = model.log_rate_table(drive.u_tau_at(t), q)
-        h = cumulative_hazard_log(lnr, t)
         with np.errstate(invalid="ignore"):
-            jump = np.abs(np.diff(lnr, axis=1))
+            jump = np.abs(lb - la)
         jump[np.isnan(jump)] = 0.0  # zero rate at both ends
-        jump[~((h[:, 1:] >= h_lo) & (h[:, :-1] <= h_hi))] = 0.0
+        jump[~relevant] = 0.0
         # at most _MAX_PARTS parts per pass: a jump from a zero rate (inf) is resolved geometrically
         worst = np.minimum(jump.max(axis=0), _MAX_PARTS * MAX_LNRATE_STEP)
+        worst[tb - ta < shortest] = 0.0
         parts = np.ceil(worst / MAX_LNRATE_STEP)
         extra = float((parts - 1.0).clip(0.0).sum())
         budget = MAX_REFINED_NODES - added
@@ -469,13 +468,28 @@ def _refined_grid(
         if cut.size == 0:
             break
         k = parts[cut]
-        owner = np.repeat(cut, k - 1)
-        step = np.repeat((t[cut + 1] - t[cut]) / k, k - 1)
-        rank = np.arange(owner.size) - np.repeat(np.cumsum(k - 1) - (k - 1), k - 1) + 1
-        new = t[owner] + rank * step
-        added += new.size
-        t = np.sort(np.concatenate((t, new)))
-    return t
+        # interior nodes of each cut interval: ta + r·(tb - ta)/k, r = 1..k-1
+        first_new = np.cumsum(k - 1) - (k - 1)  # index of each interval's first new node
+        owner = np.repeat(np.arange(cut.size), k - 1)
+        rank = np.arange(owner.size) - first_new[owner] + 1
+        t_new = ta[cut][owner] + rank * ((tb[cut] - ta[cut]) / k)[owner]
+        l_new = model.log_rate_table(drive.u_tau_at(t_new), q)
+        new_nodes.append(t_new)
+        added += t_new.size
+        # the parts become the intervals to check next: part i of interval c runs from node i to node i + 1
+        parent = np.repeat(np.arange(cut.size), k)
+        i = np.arange(parent.size) - np.repeat(np.cumsum(k) - k, k)
+        first, last = i == 0, i == k[parent] - 1
+        left = np.clip(first_new[parent] + i - 1, 0, t_new.size - 1)
+        right = np.clip(first_new[parent] + i, 0, t_new.size - 1)
+        ta = np.where(first, ta[cut][parent], t_new[left])
+        tb = np.where(last, tb[cut][parent], t_new[right])
+        la = np.where(first[None, :], la[:, cut][:, parent], l_new[:, left])
+        lb = np.where(last[None, :], lb[:, cut][:, parent], l_new[:, right])
+        relevant = relevant[:, cut][:, parent]
+    if not new_nodes:
+        return t_grid
+    return np.sort(np.concatenate([t_grid, *new_nodes]))
 
 
 def _interp_q(
@@ -603,8 +617,7 @@ def sample_exact(
     nt = t_grid.size
     lnq = _lnq_grid(qm, n, nt)
     nq = lnq.size
-    several = u_mech is not None
-    lnr, lnr_m = model.log_rate_tables(drive.u_tau_at(t_grid), np.exp(lnq), keep_mechanisms=several)  # (nq, nt)
+    lnr = model.log_rate_table(drive.u_tau_at(t_grid), np.exp(lnq))  # (nq, nt)
     lnh = cumulative_hazard_log(lnr, t_grid)
     np.maximum(lnh, 1e-300, out=lnh)
     np.log(lnh, out=lnh)
@@ -639,18 +652,7 @@ def sample_exact(
     if u_mech is None:
         mech[sel] = codes[0]
     else:
-        # rate of each mechanism at the event, log-linear in time like the total (tabulated, rel. error ~1e-5)
-        r = np.empty((len(lnr_m), sel.size))
-        with np.errstate(invalid="ignore"):
-            for m, table in enumerate(lnr_m):
-                table_t = np.ascontiguousarray(table.T).ravel()
-                a = _interp_q(table_t, at_lo, th, True)
-                b = _interp_q(table_t, at_hi, th, True)
-                b -= a
-                b *= frac
-                b += a
-                np.exp(b, out=r[m])
-        r[np.isnan(r)] = 0.0
+        r = model.rates(drive.u_tau_at(t_event), q[sel])  # exact rates at the event
         mech[sel] = codes[_pick_mechanism(r, u_mech[sel])]
     return Detachments(times, mech)
 
