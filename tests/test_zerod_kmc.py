@@ -319,7 +319,8 @@ def test_exact_sampler_inverts_the_analytic_hazard_on_any_grid(u_max: float, gri
     p = np.linspace(0.0005, 0.9995, 2000)
     e = np.concatenate(([math.log(2.0)], -np.log1p(-p)))
     drive = Drive.ramp(alpha, u_max)
-    det = sample_exact(model, drive, np.full(e.size, q0), _FixedBudgets(e), grid_points=grid_points)  # type: ignore[arg-type]
+    budgets = _FixedBudgets(e)
+    det = sample_exact(model, drive, np.full(e.size, q0), budgets, grid_points=grid_points)  # type: ignore[arg-type]
     u_got = drive.u_tau_at(det.time)
     assert abs(u_got[0] / u50 - 1.0) < 5e-4  # u*50
     assert np.all(np.isfinite(det.time))

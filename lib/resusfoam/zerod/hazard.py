@@ -28,7 +28,9 @@ _FLAT = 1e-12
 _STEEP = 50.0
 
 
-def segment_hazard(lnr0: NDArray[np.float64], lnr1: NDArray[np.float64], dt: NDArray[np.float64]) -> NDArray[np.float64]:
+def segment_hazard(
+    lnr0: NDArray[np.float64], lnr1: NDArray[np.float64], dt: NDArray[np.float64] | float
+) -> NDArray[np.float64]:
     """ΔH [-] of log-linear segments from ln r0 to ln r1 [ln(1/s)] over ``dt`` [s] (broadcast; -inf = zero rate)."""
     lnr0 = np.asarray(lnr0, dtype=np.float64)
     lnr1 = np.asarray(lnr1, dtype=np.float64)
@@ -78,7 +80,9 @@ def segment_fraction(
     return g.reshape(shape)
 
 
-def _odd_fraction(phi: NDArray[np.float64], lnr0: NDArray[np.float64], lnr1: NDArray[np.float64]) -> NDArray[np.float64]:
+def _odd_fraction(
+    phi: NDArray[np.float64], lnr0: NDArray[np.float64], lnr1: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """:func:`segment_fraction` where |x| > 50, |x| < 1e-12 or an end rate is zero (rare: done on a subset)."""
     x = lnr1 - lnr0
     g = np.array(phi)  # flat segment, and both ends zero
