@@ -36,6 +36,8 @@ CASES = {
     "annealed": ("annealed, all mechanisms, hall lift", {"aero_noise": "annealed", "mechanism": "all", "lift": "hall"}),
 }
 TARGETS = {"quenched": 0.5, "annealed": 0.6}
+#: the pre-issue-9 version's times on the machine where the targets were set (issue 9)
+ISSUE_BASELINE = {"quenched": 0.51, "annealed": 1.04}
 PARTICLES = 1_000_000
 
 
@@ -94,22 +96,27 @@ def timings(repeat: int, rounds: int, baseline: str | None) -> None:
         print(f"  {key}: {lib}")
     head = f"  {'case':38s} {'current':>8s}"
     if baseline:
-        head += f" {'baseline':>9s}  {'current/baseline: median (per round)':38s}"
+        head += f" {'baseline':>9s} {'ratio':>6s}  {'per round':24s}"
     print(head + f" {'target':>8s}  u*50 [m/s] (current{', baseline' if baseline else ''})")
     best = {c: {k: min(r["time"] for r in runs[c][k]) for k in libs} for c in CASES}
     for case, (label, _) in CASES.items():
         line = f"  {label:38s} {best[case]['current']:8.3f}"
         if baseline:
             ratios = [a["time"] / b["time"] for a, b in zip(runs[case]["current"], runs[case]["baseline"])]
-            per = f"{statistics.median(ratios):.2f}x ({', '.join(f'{r:.2f}' for r in ratios)})"
-            line += f" {best[case]['baseline']:9.3f}  {per:38s}"
+            per = ", ".join(f"{r:.2f}" for r in ratios)
+            line += f" {best[case]['baseline']:9.3f} {best[case]['current'] / best[case]['baseline']:5.2f}x  {per:24s}"
         ok = "ok" if best[case]["current"] <= TARGETS[case] else "MISSED"
         u = ", ".join(f"{runs[case][k][0]['u50']:.4f}" for k in libs)
         print(line + f" <= {TARGETS[case]:.1f} {ok:6s}  {u}")
+    if baseline:
+        print("  ratio = best current / best baseline; per round: current/baseline of each alternating pair")
     for key in libs:
-        ratios = [a["time"] / q["time"] for a, q in zip(runs["annealed"][key], runs["quenched"][key])]
-        print(f"  annealed/quenched ({key}): {statistics.median(ratios):.2f} "
-              f"(per round: {', '.join(f'{r:.2f}' for r in ratios)})")
+        print(f"  annealed/quenched ({key}): {best['annealed'][key] / best['quenched'][key]:.2f} (bests)")
+    if baseline:
+        scaled = {c: best[c]["current"] / best[c]["baseline"] * ISSUE_BASELINE[c] for c in CASES}
+        print("  if the baseline is the version before issue 9 (measured there at "
+              + ", ".join(f"{c} {ISSUE_BASELINE[c]:.2f} s" for c in CASES) + "), the current version on that machine: "
+              + ", ".join(f"{c} {scaled[c]:.2f} s ({'ok' if scaled[c] <= TARGETS[c] else 'MISSED'})" for c in CASES))
 
 
 def exact_vs_bkl(repeat: int) -> None:
