@@ -5,7 +5,8 @@
    annealed case, their ratio, and - with --baseline-lib - the same timings of another version of the package
    (e.g. the previous commit) measured in the same run, alternating, and the ratio current/baseline per case;
    targets: quenched <= 0.5 s, annealed <= 0.6 s;
-2. exact vs bkl at N = 1e4 over the same ramp, as a speed ratio, with their agreement (--skip-bkl to omit).
+2. exact vs bkl at N = 1e4 over the same ramp, as a speed ratio (target >= 100x), with their agreement
+   (--skip-bkl to omit).
 
 Case: glass72 (Table 1), ramp u* = 0.01 m/s2 * t up to 1.5 m/s (150 s; everything is released). Quenched: the
 default model (rolling, eq. 6, k = 100 Hz, sigma_lnFa = 1, quenched aero cv 0.2, no lift). Annealed: annealed
@@ -131,7 +132,7 @@ def exact_vs_bkl(repeat: int) -> None:
             lambda: run_kmc(drive, material, params, particles=10_000, seed=3, method="bkl"), repeat)
         diff = float(np.abs(ex.fraction_remaining - bkl.fraction_remaining).max())
         print(f"[{label}] N=1e4: exact {t_ex * 1e3:.1f} ms, bkl {t_bkl * 1e3:.1f} ms -> speed ratio "
-              f"{t_bkl / t_ex:.1f}x; u50 exact {u50(ex):.4f}, bkl {u50(bkl):.4f} m/s, "
+              f"{t_bkl / t_ex:.1f}x (target >= 100x); u50 exact {u50(ex):.4f}, bkl {u50(bkl):.4f} m/s, "
               f"max |f_exact - f_bkl| = {diff:.4f}")
         if case == "quenched":
             t5e, _ = best_time(lambda: run_kmc(drive, material, params, particles=100_000, seed=4), repeat)
