@@ -17,10 +17,14 @@ of mechanism m (a0, mu_s or 1), ``D_m(u*)`` its driving term at X = 1 and ``G(y)
 Samplers
 --------
 ``exact`` (:func:`sample_exact`): particle p detaches at the time where its cumulative hazard
-``H_p(t) = ∫ r_p dt`` reaches ``E_p = -ln ξ_p`` (ξ_p uniform). H(t; q) is tabulated once on a time grid shared by
-all particles (every drive node is a grid node) × a log-spaced grid of q, integrating the rate exactly for a
-rate that is log-linear on each interval; each particle is then located by a vectorised bisection of
-``ln H`` (linear in ln q between the two nodes bracketing its q) over the time grid. No per-event Python loop.
+``H_p(t) = ∫ r_p dt`` reaches ``E_p = -ln ξ_p`` (ξ_p uniform). ln r(t; q) and H(t; q) are tabulated once on a
+time grid shared by all particles (every drive node is a grid node, and intervals where ln r changes by more
+than :data:`MAX_LNRATE_STEP` are cut, where particles can leave) × a log-spaced grid of q. On each interval the
+rate is log-linear, r = r0·e^{λs}; H is integrated exactly for it (:func:`~.hazard.segment_hazard`) and the
+particle's release inside its interval inverts it exactly, s = ln(1 + λ(E − H0)/r0)/λ
+(:func:`~.hazard.segment_fraction`), so accuracy does not depend on the grid size or on the u* range. Between two
+q nodes ln H and ln r are interpolated linearly in q. Each particle's interval is guessed from tabulated
+crossings of the two q rows and checked by two probes (bisection for the few misses). No per-event Python loop.
 With ``mechanism='all'`` the mechanism that fired is drawn with probability r_m/sum r at the detachment time.
 
 ``bkl`` (:func:`sample_bkl`): the review's KMC, eqs. 1–2: with total rate R the next event comes after
@@ -52,7 +56,7 @@ from ..errors import InputError, require_positive
 from ..materials import Material
 from ..physics import AIR, Fluid
 from .drive import Drive
-from .hazard import cumulative_hazard
+from .hazard import CHUNK_CELLS, cumulative_hazard_log, segment_fraction
 
 __all__ = [
     "AERO_NOISE",
@@ -173,6 +177,45 @@ def _annealed_tables(cv: float) -> tuple[NDArray[np.float64], ...]:
     return ax, aw, lng, g
 
 
+@functools.lru_cache(maxsize=8)
+def _annealed_slopes(cv: float) -> NDArray[np.float64]:
+    """Per-node increments of the ln G table (last one 0), for the direct linear interpolation below."""
+    lng = _annealed_tables(cv)[2]
+    slope = np.append(np.diff(lng), 0.0)
+    slope.setflags(write=False)
+    return slope
+
+
+_ANNEALED_LNY0 = float(_ANNEALED_LNY[0])
+_ANNEALED_INV_STEP = float((_ANNEALED_LNY.size - 1) / (_ANNEALED_LNY[-1] - _ANNEALED_LNY[0]))
+
+
+def _annealed_log_shape(
+    y: NDArray[np.float64], lng: NDArray[np.float64], slope: NDArray[np.float64], lng0: float
+) -> NDArray[np.float64]:
+    """ln G(y) by linear interpolation in ln y on the uniform :data:`_ANNEALED_LNY` grid.
+
+    Same values as ``np.interp(ln y, _ANNEALED_LNY, lng)``, but the node index is computed, not searched
+    (np.interp's binary search dominated the annealed sampler). Below the grid: ln G(0); above: -inf.
+    """
+    shape = np.shape(y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pos = np.log(np.ravel(y))
+    below = pos < _ANNEALED_LNY[0]
+    above = ~(pos <= _ANNEALED_LNY[-1])  # also nan
+    pos -= _ANNEALED_LNY0
+    pos *= _ANNEALED_INV_STEP
+    np.clip(pos, 0.0, float(lng.size - 1), out=pos)
+    i = pos.astype(np.intp)
+    pos -= i
+    out = slope[i]
+    out *= pos
+    out += lng[i]
+    out[below] = lng0
+    out[above] = -np.inf
+    return out.reshape(shape)
+
+
 class RateModel:
     """Detachment rates of a material/fluid/params set as r_m = k(u*)·G(c_m·q/D_m(u*)) (see module docstring).
 
@@ -204,6 +247,7 @@ class RateModel:
         self.annealed = params.aero_noise == "annealed" and params.aero_cv > 0.0
         if self.annealed:
             self._ax, self._aw, self._lng_table, self._g_table = _annealed_tables(float(params.aero_cv))
+            self._lng_slope = _annealed_slopes(float(params.aero_cv))
             self._g0 = math.e * float(self._aw.sum())
 
     # ------------------------------------------------------------------ per-particle scalar q
@@ -227,17 +271,58 @@ class RateModel:
             d = d + self.beta[:, None] * (u ** self.lift_exponent)[None, :]
         return d
 
+    def log_shape(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
+        """ln G(y) [-] with y = c·q/D (y = inf gives -inf). Annealed: interpolated in ln y (rel. error < 1e-5)."""
+        y = np.asarray(y, dtype=np.float64)
+        if not self.annealed:
+            return 1.0 - y
+        return _annealed_log_shape(y, self._lng_table, self._lng_slope, math.log(self._g0))
+
     def shape(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """G(y) [-] with y = c·q/D (y = inf gives 0). Annealed: interpolated in ln y (rel. error < 1e-5)."""
         y = np.asarray(y, dtype=np.float64)
         if not self.annealed:
             with np.errstate(over="ignore"):
                 return np.exp(1.0 - y)
+        return np.exp(self.log_shape(y))
+
+    def log_rate_table(self, u: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """ln of the total rate [ln(1/s)], shape (len(q), len(u)), for particles ``q`` at every u* of ``u``.
+
+        -inf where the rate is exactly zero (no driving force or no frequency at u* = 0).
+        """
+        u = np.asarray(u, dtype=np.float64)
+        q = np.asarray(q, dtype=np.float64)
         with np.errstate(divide="ignore"):
-            lny = np.log(y)
-        out = np.exp(np.interp(lny, _ANNEALED_LNY, self._lng_table))
-        out = np.where(lny < _ANNEALED_LNY[0], self._g0, out)
-        return np.where(lny > _ANNEALED_LNY[-1], 0.0, out)
+            lnk = np.log(np.asarray(self.frequency(u), dtype=np.float64))
+        d = self.driving(u)  # (M, T)
+        inv_d = np.full(d.shape, np.inf)
+        np.divide(self.c[:, None], d, out=inv_d, where=d > 0.0)
+        total = np.empty((q.size, u.size))
+        # blocks of q rows: small temporaries (large fresh ones cost more in page faults than in flops)
+        block = max(1, CHUNK_CELLS // max(u.size, 1))
+        for r0 in range(0, q.size, block):
+            rows = slice(r0, r0 + block)
+            logs = [self.log_shape(q[rows, None] * inv_d[m][None, :]) for m in range(d.shape[0])]
+            if len(logs) == 1:
+                total[rows] = logs[0]
+                continue
+            # ln sum_m exp(.), shifted by the largest (no underflow); all -inf stays -inf
+            top = logs[0].copy()
+            for lg in logs[1:]:
+                np.maximum(top, lg, out=top)
+            acc = np.zeros_like(top)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                for lg in logs:
+                    lg -= top
+                    np.exp(lg, out=lg)
+                    acc += lg
+                np.log(acc, out=acc)
+            acc += top
+            acc[np.isnan(acc)] = -np.inf
+            total[rows] = acc
+        total += lnk[None, :]
+        return total
 
     def shape_upper_bound(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """A rigorous upper bound of G(y) (G itself, or the exact annealed G at the tabulated node below y)."""
@@ -300,9 +385,14 @@ def _pick_mechanism(rates: NDArray[np.float64], uniform: NDArray[np.float64]) ->
     """Index m with probability rates[m]/sum (rates shape (M, n))."""
     if rates.shape[0] == 1:
         return np.zeros(rates.shape[1], dtype=np.int8)
-    cum = np.cumsum(rates, axis=0)
-    u = uniform * cum[-1]
-    return np.minimum((cum <= u[None, :]).sum(axis=0), rates.shape[0] - 1).astype(np.int8)
+    x = rates.sum(axis=0)
+    x *= uniform
+    acc = rates[0].copy()
+    out = (acc <= x).view(np.int8)  # number of partial sums <= x, over the first M - 1
+    for m in range(1, rates.shape[0] - 1):
+        acc += rates[m]
+        out += (acc <= x).view(np.int8)
+    return out
 
 
 def _mechanism_codes(model: RateModel) -> NDArray[np.int8]:
@@ -313,39 +403,200 @@ def hazard_table(
     model: RateModel, t_grid: NDArray[np.float64], u_grid: NDArray[np.float64], lnq: NDArray[np.float64]
 ) -> NDArray[np.float64]:
     """Cumulative hazard H[j, i] = ∫_{t_0}^{t_i} r(t; q_j) dt [-], rate log-linear on each interval (exact then)."""
-    k = np.asarray(model.frequency(u_grid), dtype=np.float64)
-    d = model.driving(u_grid)  # (M, T)
-    q = np.exp(lnq)[:, None]
-    rate = np.zeros((lnq.size, t_grid.size))
-    for m in range(d.shape[0]):
-        inv_d = np.zeros_like(d[m])
-        np.divide(model.c[m], d[m], out=inv_d, where=d[m] > 0.0)
-        y = q * inv_d[None, :]
-        y[:, d[m] <= 0.0] = np.inf
-        rate += model.shape(y)
-        del y
-    rate *= k[None, :]
-    return cumulative_hazard(rate, t_grid)
+    return cumulative_hazard_log(model.log_rate_table(u_grid, np.exp(lnq)), t_grid)
 
 
 #: cap on the exact sampler's hazard table (q nodes × time nodes); long u*(t) histories get fewer q nodes
-MAX_TABLE_CELLS: int = 8_000_000
+MAX_TABLE_CELLS: int = 4_000_000
+#: largest change of ln r over one interval of the exact sampler's time grid, where particles can leave
+MAX_LNRATE_STEP: float = 0.1
+#: cap on the time nodes the refinement may add (beyond it the step above is relaxed uniformly)
+MAX_REFINED_NODES: int = 50_000
+#: q nodes used to decide the refinement (ln r is smooth in q; the table itself uses :func:`_lnq_grid`)
+_REFINE_Q_NODES: int = 17
+#: refinement passes, and parts an interval may be cut into per pass
+_REFINE_PASSES: int = 6
+_MAX_PARTS: int = 256
 
 
 def _lnq_grid(q: NDArray[np.float64], n_particles: int, n_times: int) -> NDArray[np.float64]:
     """Log-spaced q nodes covering the sample.
 
-    The spacing ``min(0.05, 0.2/N^(1/4))`` in ln q keeps the interpolation error of ln H (about step²/8 times
-    R/D ~ 10-20) an order of magnitude below the sampling noise 1/sqrt(N); at most 4096 nodes, and fewer (>= 128)
-    when the time grid is so long that the table would exceed :data:`MAX_TABLE_CELLS`.
+    Between two nodes ln H and ln r are interpolated linearly in q (not ln q): ln r is exactly linear in q for
+    one mechanism without annealed noise, and the curvature of ln H in q is only the variance of c/D over the
+    last e-fold of the hazard, O(1) against O(y) ~ 10-20 in ln q. The spacing ``min(0.05, 1/N^(1/4))`` in
+    ln q keeps that interpolation error (about step²/8, measured < 2e-5 in release time) well below the
+    sampling noise 1/sqrt(N); at most 2048
+    nodes, and fewer (>= 64) when the time grid is so long that the table would exceed :data:`MAX_TABLE_CELLS`.
     """
     lo, hi = math.log(float(q.min())), math.log(float(q.max()))
-    step = min(0.05, 0.2 / max(n_particles, 1) ** 0.25)
-    cap = max(128, MAX_TABLE_CELLS // max(n_times, 1))
-    n = int(min(4096, cap, max(2, math.ceil((hi - lo) / step) + 1)))
     if hi - lo < 1e-12:
         return np.array([lo, lo + 1e-9])
+    step = min(0.05, 1.0 / max(n_particles, 1) ** 0.25)
+    cap = max(64, MAX_TABLE_CELLS // max(n_times, 1))
+    n = int(min(2048, cap, max(2, math.ceil((hi - lo) / step) + 1)))
     return np.linspace(lo, hi, n)
+
+
+def _refined_grid(
+    model: RateModel, drive: Drive, t_grid: NDArray[np.float64], lnq: NDArray[np.float64], h_lo: float, h_hi: float
+) -> NDArray[np.float64]:
+    """Split the intervals of ``t_grid`` where ln r changes by more than :data:`MAX_LNRATE_STEP`.
+
+    Only intervals where some particle can leave count: those where, for some q node, the hazard reaches
+    ``h_lo`` by the interval's end and is still below ``h_hi`` at its start. Each such interval is cut into
+    equal parts (u* stays linear on each; at most 256 per pass, so a jump from a zero rate is resolved
+    geometrically); the parts are checked again (rates at the new nodes only), at most 6 passes. At most
+    :data:`MAX_REFINED_NODES` nodes are added: beyond that the step is relaxed uniformly, so the cost is bounded.
+    """
+    q = np.exp(lnq)
+    lnr = model.log_rate_table(drive.u_tau_at(t_grid), q)  # (Q, T)
+    h = cumulative_hazard_log(lnr, t_grid)
+    relevant = (h[:, 1:] >= h_lo) & (h[:, :-1] <= h_hi)  # (Q, T - 1), per q node and interval
+    del h
+    ta, tb = t_grid[:-1], t_grid[1:]
+    la, lb = lnr[:, :-1], lnr[:, 1:]
+    shortest = 1e-12 * max(float(t_grid[-1] - t_grid[0]), 1e-300)
+    new_nodes: list[NDArray[np.float64]] = []
+    added = 0
+    for _ in range(_REFINE_PASSES):
+        with np.errstate(invalid="ignore"):
+            jump = np.abs(lb - la)
+        jump[np.isnan(jump)] = 0.0  # zero rate at both ends
+        jump[~relevant] = 0.0
+        # at most _MAX_PARTS parts per pass: a jump from a zero rate (inf) is resolved geometrically
+        worst = np.minimum(jump.max(axis=0), _MAX_PARTS * MAX_LNRATE_STEP)
+        worst[tb - ta < shortest] = 0.0
+        parts = np.ceil(worst / MAX_LNRATE_STEP)
+        extra = float((parts - 1.0).clip(0.0).sum())
+        budget = MAX_REFINED_NODES - added
+        if extra < 1.0 or budget < 1:
+            break
+        if extra > budget:
+            parts = np.ceil(worst / MAX_LNRATE_STEP * (budget / extra))
+        parts = np.maximum(parts, 1.0).astype(np.int64)
+        cut = np.flatnonzero(parts > 1)
+        if cut.size == 0:
+            break
+        k = parts[cut]
+        # interior nodes of each cut interval: ta + r·(tb - ta)/k, r = 1..k-1
+        first_new = np.cumsum(k - 1) - (k - 1)  # index of each interval's first new node
+        owner = np.repeat(np.arange(cut.size), k - 1)
+        rank = np.arange(owner.size) - first_new[owner] + 1
+        t_new = ta[cut][owner] + rank * ((tb[cut] - ta[cut]) / k)[owner]
+        l_new = model.log_rate_table(drive.u_tau_at(t_new), q)
+        new_nodes.append(t_new)
+        added += t_new.size
+        # the parts become the intervals to check next: part i of interval c runs from node i to node i + 1
+        parent = np.repeat(np.arange(cut.size), k)
+        i = np.arange(parent.size) - np.repeat(np.cumsum(k) - k, k)
+        first, last = i == 0, i == k[parent] - 1
+        left = np.clip(first_new[parent] + i - 1, 0, t_new.size - 1)
+        right = np.clip(first_new[parent] + i, 0, t_new.size - 1)
+        ta = np.where(first, ta[cut][parent], t_new[left])
+        tb = np.where(last, tb[cut][parent], t_new[right])
+        la = np.where(first[None, :], la[:, cut][:, parent], l_new[:, left])
+        lb = np.where(last[None, :], lb[:, cut][:, parent], l_new[:, right])
+        relevant = relevant[:, cut][:, parent]
+    if not new_nodes:
+        return t_grid
+    return np.sort(np.concatenate([t_grid, *new_nodes]))
+
+
+def _interp_q(
+    table: NDArray[np.float64], i: NDArray[np.int64], th: NDArray[np.float64], zeros: bool = False
+) -> NDArray[np.float64]:
+    """(1 - th)·table[i, j] + th·table[i, j + 1] at flat offsets ``i`` = i·nq + j.
+
+    The table is stored time-major, (nt, nq), so both q nodes of a particle share a cache line. ``zeros``: the
+    table may hold -inf (ln of a zero rate), which must stay -inf (not nan when th = 0 or 1).
+    """
+    a = table[i]
+    out = table[i + 1]
+    out -= a
+    out *= th
+    out += a
+    if zeros:
+        bad = np.isnan(out)
+        if bad.any():
+            out[bad] = -np.inf
+    return out
+
+
+#: levels per unit of ln E at which each q row's crossing time is tabulated (to place each particle)
+_LEVELS_PER_UNIT: float = 16.0
+
+
+def _locate(
+    lnh: NDArray[np.float64], lnh_t: NDArray[np.float64], j: NDArray[np.int64], th: NDArray[np.float64],
+    target: NDArray[np.float64],
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
+    """Interval of each particle: (lo, ln H(lo), ln H(lo + 1)) with ln H(lo) < target <= ln H(lo + 1).
+
+    ``lnh`` is (nq, nt) (``lnh_t`` the same, time-major and flat), non-decreasing along t and non-increasing
+    along q, so the interpolated ln H of a particle between rows j and j + 1 reaches ``target`` no earlier
+    than row j and no later than row j + 1. Each row's crossing of levels ℓ_l is tabulated once (integer node
+    C and fractional position P, one searchsorted per row). A particle's node is first guessed by bilinear
+    interpolation of P in (level, q) and checked with two probes, which also give ln H at both ends; the few
+    guesses that miss are found by bisection inside the bracket [C[j, l] - 1, C[j + 1, l + 1]], which is valid.
+    """
+    nq, nt = lnh.shape
+    t_lo, t_hi = float(target.min()), float(target.max())
+    nl = max(2, int(math.ceil((t_hi - t_lo) * _LEVELS_PER_UNIT)) + 2)
+    step = max(t_hi - t_lo, 1e-12) / (nl - 2)
+    levels = t_lo + step * np.arange(nl)
+    cross = np.empty((nq, nl), dtype=np.int64)
+    pos = np.empty((nq, nl))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for r in range(nq):
+            row = lnh[r]
+            c = np.searchsorted(row, levels, side="left")
+            cross[r] = c
+            i0 = np.clip(c - 1, 0, nt - 2)
+            a = row[i0]
+            pos[r] = i0 + (levels - a) / (row[i0 + 1] - a)
+    np.nan_to_num(pos, copy=False, nan=0.0, posinf=nt - 1.0, neginf=0.0)
+    np.clip(pos, 0.0, nt - 1.0, out=pos)
+    cross, pos = cross.ravel(), pos.ravel()
+    u = (target - t_lo) / step
+    lvl = np.clip(u.astype(np.int64), 0, nl - 2)
+    u -= lvl
+    k0 = j * nl + lvl
+    p0, p1 = pos[k0], pos[k0 + 1]
+    p1 -= p0
+    p1 *= u
+    p0 += p1  # row j at the particle's level
+    k0 += nl
+    p2, p3 = pos[k0], pos[k0 + 1]
+    p3 -= p2
+    p3 *= u
+    p2 += p3  # row j + 1
+    p2 -= p0
+    p2 *= th
+    p0 += p2
+    lo = np.minimum(p0.astype(np.int64), nt - 2)
+    del p0, p1, p2, p3, u
+    at = lo * nq + j
+    h_lo = _interp_q(lnh_t, at, th)
+    h_hi = _interp_q(lnh_t, at + nq, th)
+    miss = np.flatnonzero(~((h_lo < target) | (lo == 0)) | (h_hi < target))
+    if miss.size:
+        jm, tm, xm, lm = j[miss], th[miss], target[miss], lo[miss]
+        early = h_lo[miss] >= xm  # the crossing is at or before the guess
+        k = jm * nl + lvl[miss]
+        b_lo = np.where(early, np.maximum(cross[k] - 1, 0), lm + 1)
+        b_hi = np.where(early, lm, np.minimum(cross[k + nl + 1], nt - 1))
+        b_lo = np.minimum(b_lo, b_hi - 1)
+        # branchless bisection: the crossing stays in (b_lo, b_lo + half]; probes past b_hi see ln H >= target
+        half = 1 << max(0, int((b_hi - b_lo).max() - 1).bit_length())
+        while half > 1:
+            half >>= 1
+            probe = np.minimum(b_lo + half, nt - 1)
+            b_lo += half * (_interp_q(lnh_t, probe * nq + jm, tm) < xm)
+        lo[miss] = b_lo
+        h_lo[miss] = _interp_q(lnh_t, b_lo * nq + jm, tm)
+        h_hi[miss] = _interp_q(lnh_t, (b_lo + 1) * nq + jm, tm)
+    return lo, h_lo, h_hi
 
 
 def sample_exact(
@@ -355,7 +606,12 @@ def sample_exact(
     rng: np.random.Generator,
     grid_points: int = 2000,
 ) -> Detachments:
-    """Exact sampler: invert each particle's cumulative hazard (see module docstring). Draws E (n), then U (n)."""
+    """Exact sampler: invert each particle's cumulative hazard (see module docstring). Draws E (n), then U (n).
+
+    The time grid (``grid_points`` uniform times plus every drive node) is refined where ln r changes by more
+    than :data:`MAX_LNRATE_STEP` per interval; the hazard is integrated and inverted exactly for a rate
+    log-linear on each interval, so the result does not depend on ``grid_points`` beyond that.
+    """
     n = q.size
     e = rng.standard_exponential(n)
     u_mech = rng.random(n) if len(model.mechanisms) > 1 else None
@@ -364,41 +620,42 @@ def sample_exact(
     movable = np.isfinite(q)
     if not movable.any():
         return Detachments(times, mech)
-    qm = q[movable]
-    t_grid = drive.grid(grid_points)
-    u_grid = drive.u_tau_at(t_grid)
-    lnq = _lnq_grid(qm, n, t_grid.size)
-    lnh = hazard_table(model, t_grid, u_grid, lnq)
+    qm, em = q[movable], e[movable]
+    e_min, e_max = float(em.min()), float(em.max())
+    lnq_lo, lnq_hi = math.log(float(qm.min())), math.log(float(qm.max()))
+    coarse = np.linspace(lnq_lo, max(lnq_hi, lnq_lo + 1e-9), _REFINE_Q_NODES if lnq_hi > lnq_lo else 2)
+    t_grid = _refined_grid(model, drive, drive.grid(grid_points), coarse, 1e-3 * e_min, 10.0 * e_max)
     nt = t_grid.size
+    lnq = _lnq_grid(qm, n, nt)
+    nq = lnq.size
+    lnr = model.log_rate_table(drive.u_tau_at(t_grid), np.exp(lnq))  # (nq, nt)
+    lnh = cumulative_hazard_log(lnr, t_grid)
     np.maximum(lnh, 1e-300, out=lnh)
     np.log(lnh, out=lnh)
-    lnh = lnh.ravel()
-    s = (np.log(qm) - lnq[0]) / (lnq[1] - lnq[0])
-    j = np.clip(np.floor(s).astype(np.int64), 0, lnq.size - 2)
-    th = np.clip(s - j, 0.0, 1.0)
-    base0 = j * nt
-    base1 = base0 + nt
-    target = np.log(e[movable])
-
-    def lnh_at(i: NDArray[np.int64] | int) -> NDArray[np.float64]:
-        return (1.0 - th) * lnh[base0 + i] + th * lnh[base1 + i]
-
-    leaves = lnh_at(nt - 1) >= target
+    # node j below each particle (uniform in ln q), weight th linear in q
+    qnode = np.exp(lnq)
+    j = np.clip(((np.log(qm) - lnq[0]) / (lnq[1] - lnq[0])).astype(np.int64), 0, nq - 2)
+    th = np.clip((qm - qnode[j]) / (qnode[j + 1] - qnode[j]), 0.0, 1.0)
+    target = np.log(em)
+    lnh_t = np.ascontiguousarray(lnh.T).ravel()  # time-major for the per-particle gathers
+    leaves = _interp_q(lnh_t, (nt - 1) * nq + j, th) >= target
     idx = np.flatnonzero(leaves)
-    th, base0, base1, target = th[idx], base0[idx], base1[idx], target[idx]
-    lo = np.zeros(idx.size, dtype=np.int64)  # lnH(lo) < target (H(t_0) = 0)
-    hi = np.full(idx.size, nt - 1, dtype=np.int64)  # lnH(hi) >= target
-    while True:
-        active = hi - lo > 1
-        if not active.any():
-            break
-        mid = (lo + hi) // 2
-        up = lnh_at(mid) >= target
-        hi = np.where(up, mid, hi)
-        lo = np.where(up, lo, mid)
-    h0, h1 = np.exp(lnh_at(lo)), np.exp(lnh_at(hi))
-    h0 = np.where(lo == 0, 0.0, h0)
-    frac = np.clip((np.exp(target) - h0) / np.maximum(h1 - h0, 1e-300), 0.0, 1.0)
+    if idx.size == 0:
+        return Detachments(times, mech)
+    j, th, target = j[idx], th[idx], target[idx]
+    lo, h0, h1 = _locate(lnh, lnh_t, j, th, target)  # lnH(lo) < target <= lnH(lo + 1)
+    del lnh, lnh_t
+    hi = lo + 1
+    at_lo = lo * nq + j
+    at_hi = at_lo + nq
+    np.exp(h0, out=h0)
+    h0[lo == 0] = 0.0
+    np.exp(h1, out=h1)
+    phi = (em[idx] - h0) / np.maximum(h1 - h0, 1e-300)
+    lnr_t = np.ascontiguousarray(lnr.T).ravel()
+    del lnr
+    frac = segment_fraction(phi, _interp_q(lnr_t, at_lo, th, True), _interp_q(lnr_t, at_hi, th, True))
+    del lnr_t
     t_event = t_grid[lo] + frac * (t_grid[hi] - t_grid[lo])
     sel = np.flatnonzero(movable)[idx]
     times[sel] = t_event
@@ -406,7 +663,7 @@ def sample_exact(
     if u_mech is None:
         mech[sel] = codes[0]
     else:
-        r = model.rates(drive.u_tau_at(t_event), q[sel])
+        r = model.rates(drive.u_tau_at(t_event), q[sel])  # exact rates at the event
         mech[sel] = codes[_pick_mechanism(r, u_mech[sel])]
     return Detachments(times, mech)
 
@@ -567,8 +824,9 @@ def run_kmc(
 
     Random numbers are drawn in a fixed order (adhesion, aerodynamic factor, then the sampler's), so the same
     seed gives identical output. ``output_times`` [s] (default: ``output_points`` equally spaced times over the
-    drive) are where the curves are reported. ``grid_points``: time-grid size of the exact sampler;
-    ``bkl_windows``: thinning windows of the bkl sampler (both also include every drive node).
+    drive) are where the curves are reported. ``grid_points``: initial time-grid size of the exact sampler (it is
+    refined where the rate changes fast, so results hardly depend on it); ``bkl_windows``: thinning windows of
+    the bkl sampler (both also include every drive node).
     """
     params = params or KmcParams()
     n = int(particles)
