@@ -75,3 +75,20 @@ def test_cpp_annealed_burst_and_adhesion_equal_python():
         assert float(g["adhesion_zm1"]) == pytest.approx(math.exp(mu - s), rel=1e-12)
         assert float(g["adhesion_z2"]) == pytest.approx(math.exp(mu + 2 * s), rel=1e-12)
     assert n_positive >= 10
+
+
+def test_cpp_lognormal_noise_matches_shared_vectors():
+    """The lognormal noise's exact OU step (docs/noise.md) in C++ equals the shared vectors, which the Python side
+    (resusfoam.zerod.noise) also matches; generated in decimal arithmetic by tests/data/make_lognormal_vectors.py."""
+    vectors = ROOT / "tests" / "data" / "lognormal_noise_vectors.csv"
+    ensure_built()
+    out = foam(f"resusFoamPhysicsVectors --lognormal {vectors}", ROOT).stdout
+    got = list(csv.DictReader(io.StringIO(out[out.index("cv,tau"):])))
+    with open(vectors) as fh:
+        expected = list(csv.DictReader(fh))
+    assert len(expected) >= 10 and len(got) == len(expected)
+    taus = {row["tau"] for row in expected}
+    assert "inf" in taus and any(float(t) == 0 for t in taus if t != "inf")
+    for e, g in zip(expected, got):
+        for col in ("a", "y_next", "x"):
+            assert float(g[col]) == pytest.approx(float(e[col]), rel=1e-13, abs=1e-15), (e, col, g[col])

@@ -29,6 +29,12 @@ const Foam::word Foam::WallResuspension<CloudType>::hazardFieldName
     "resuspensionHazard"
 );
 
+template<class CloudType>
+const Foam::word Foam::WallResuspension<CloudType>::noiseFieldName
+(
+    "resuspensionNoise"
+);
+
 namespace
 {
     //- Random streams (seed, stream, origProc, origId, timeIndex)
@@ -38,6 +44,8 @@ namespace
         aeroStream = 2,         // quenched aerodynamic factor, once
         mechanismStream = 4,    // which mechanism fired ('all'), at release
         budgetStream = 5,       // hazard budget E = -ln xi, once
+        noiseStream = 6,        // lognormal noise: Z of each step
+        noiseStartStream = 7,   // lognormal noise: Y(0), once
         monolayerFace = 10,     // monolayer positions (seed, n)
         monolayerTriangle = 11,
         monolayerR1 = 12,
@@ -480,6 +488,29 @@ void Foam::WallResuspension<CloudType>::loadDeposit()
         }
     }
 
+    // The OU state of the lognormal noise, likewise
+    scalarField noise;
+    const bool lognormal = coeffs_.aeroNoise == aeroNoiseType::lognormal;
+    IOobject nio
+    (
+        noiseFieldName, startTimeName_, cloud,
+        IOobject::READ_IF_PRESENT, IOobject::NO_WRITE, false
+    );
+    const bool haveNoise = lognormal && nio.typeHeaderOk<IOField<scalar>>(true);
+    if (haveNoise)
+    {
+        noise = IOField<scalar>(nio);
+        if (noise.size() != cloud.size())
+        {
+            FatalErrorInFunction
+                << this->modelName() << ": " << nio.objectPath() << " holds "
+                << noise.size() << " values for the " << cloud.size()
+                << " parcels read: the lagrangian files of time "
+                << startTimeName_ << " are truncated or come from different"
+                << " writes" << exit(FatalError);
+        }
+    }
+
     label i = 0;
     label found = 0;
     for (parcelType& p : cloud)
@@ -489,11 +520,23 @@ void Foam::WallResuspension<CloudType>::loadDeposit()
             const label f = depositFace(p);
             if (f >= 0)
             {
-                append(p, f, haveHazard ? hazard[i] : 0);
+                append
+                (
+                    p, f, haveHazard ? hazard[i] : 0,
+                    haveNoise ? noise[i] : std::numeric_limits<scalar>::quiet_NaN()
+                );
                 ++found;
             }
         }
         ++i;
+    }
+    if (haveState && lognormal && returnReduce(found > 0 && !haveNoise, orOp<bool>()))
+    {
+        FatalErrorInFunction
+            << this->modelName() << ": restart at time " << startTimeName_
+            << ": " << nio.objectPath() << " is missing (the state of each"
+            << " deposited parcel's lognormal noise). Restart from an intact"
+            << " write time" << exit(FatalError);
     }
     const bool missingHazard = found > 0 && !haveHazard;
     label nFound = found;
@@ -564,7 +607,8 @@ void Foam::WallResuspension<CloudType>::append
 (
     parcelType& p,
     const label f,
-    const scalar hazard
+    const scalar hazard,
+    const scalar noiseY
 )
 {
     // The parcel's constants, functions of its identity only
@@ -594,6 +638,18 @@ void Foam::WallResuspension<CloudType>::append
     }
     parcel_.append(&p);
     face_.append(f);
+    origProc_.append(proc);
+    origId_.append(id);
+    if (coeffs_.aeroNoise == aeroNoiseType::lognormal)
+    {
+        // Y(0) ~ N(0, 1), stationary start, from the identity
+        noiseY_.append
+        (
+            std::isnan(noiseY)
+          ? standardNormal(seed, noiseStartStream, proc, id, 0) : noiseY
+        );
+        noiseX_.append(lognormalAeroFactor(coeffs_.aeroCv, noiseY_.last()));
+    }
     budget_.append(-std::log(uniform01(hashKey(seed, budgetStream, proc, id, 0))));
     hazard_.append(hazard);
     mass_.append(p.mass()*p.nParticle());
@@ -720,6 +776,29 @@ void Foam::WallResuspension<CloudType>::updateFaceState()
 
 
 template<class CloudType>
+void Foam::WallResuspension<CloudType>::advanceNoise(const scalar dt)
+{
+    // Exact OU step over dt (docs/noise.md), Z keyed by identity and time
+    // index: the same for every decomposition and after a restart
+    scalar a, b;
+    ouStepCoefficients(dt, coeffs_.aeroCorrelationTime, a, b);
+    const uint64_t seed = coeffs_.seed;
+    const label timeIndex = this->owner().mesh().time().timeIndex();
+    const scalar cv = coeffs_.aeroCv;
+    forAll(noiseY_, i)
+    {
+        scalar Y = a*noiseY_[i];
+        if (b > 0)
+        {
+            Y += b*standardNormal(seed, noiseStream, origProc_[i], origId_[i], timeIndex);
+        }
+        noiseY_[i] = Y;
+        noiseX_[i] = lognormalAeroFactor(cv, Y);
+    }
+}
+
+
+template<class CloudType>
 template<class DrivingForce>
 void Foam::WallResuspension<CloudType>::integrateHazard
 (
@@ -760,8 +839,24 @@ void Foam::WallResuspension<CloudType>::release
     const label n = parcel_.size();
     DynamicList<label> gone;
 
+    // The lognormal noise is updated, then used ("update, then use")
+    const bool lognormal = coeffs_.aeroNoise == aeroNoiseType::lognormal;
+    if (lognormal) advanceNoise(dt);
+
     // The hot loop: hazard of every deposited parcel (reads the arrays only)
-    if (nMech_ == 1 && coeffs_.lift == liftType::none)
+    if (nMech_ == 1 && lognormal)
+    {
+        integrateHazard
+        (
+            [this](label i, label f)
+            {
+                return noiseX_[i]
+                   *(dragArm_[i]*dragScale_[f] + liftArm_[i]*liftScale_[f]);
+            },
+            dt, gone, nBiased, maxHazardStep
+        );
+    }
+    else if (nMech_ == 1 && coeffs_.lift == liftType::none)
     {
         integrateHazard
         (
@@ -826,6 +921,13 @@ void Foam::WallResuspension<CloudType>::release
         if (g < gone.size() && gone[g] == i) { ++g; continue; }
         parcel_[j] = parcel_[i];
         face_[j] = face_[i];
+        origProc_[j] = origProc_[i];
+        origId_[j] = origId_[i];
+        if (lognormal)
+        {
+            noiseY_[j] = noiseY_[i];
+            noiseX_[j] = noiseX_[i];
+        }
         budget_[j] = budget_[i];
         hazard_[j] = hazard_[i];
         mass_[j] = mass_[i];
@@ -844,6 +946,13 @@ void Foam::WallResuspension<CloudType>::release
     }
     parcel_.setSize(j);
     face_.setSize(j);
+    origProc_.setSize(j);
+    origId_.setSize(j);
+    if (lognormal)
+    {
+        noiseY_.setSize(j);
+        noiseX_.setSize(j);
+    }
 }
 
 
@@ -1075,21 +1184,25 @@ void Foam::WallResuspension<CloudType>::writeFaceHistory()
 // * * * * * * * * * * * * * * * * * Write * * * * * * * * * * * * * * * * //
 
 template<class CloudType>
-void Foam::WallResuspension<CloudType>::writeHazard() const
+void Foam::WallResuspension<CloudType>::writeParcelField
+(
+    const word& name,
+    const UList<scalar>& values
+) const
 {
     // The deposit is back in the cloud, after the airborne parcels and in
     // the order of the arrays (returnDeposit): walk both together
     const CloudType& cloud = this->owner();
-    IOField<scalar> hazard
+    IOField<scalar> field
     (
-        cloud.fieldIOobject(hazardFieldName, IOobject::NO_READ),
+        cloud.fieldIOobject(name, IOobject::NO_READ),
         cloud.size()
     );
     label i = 0, j = 0;
     for (const parcelType& p : cloud)
     {
         const bool mine = j < parcel_.size() && &p == parcel_[j];
-        hazard[i++] = mine ? hazard_[j++] : 0;
+        field[i++] = mine ? values[j++] : 0;
     }
     if (j != parcel_.size())
     {
@@ -1097,12 +1210,23 @@ void Foam::WallResuspension<CloudType>::writeHazard() const
             << this->modelName() << ": " << parcel_.size() - j << " deposited"
             << " parcels are not in the cloud at write time" << exit(FatalError);
     }
-    // binary: the hazard must restart exactly
-    hazard.writeObject
+    // binary: the state must restart exactly
+    field.writeObject
     (
         IOstream::BINARY, IOstream::currentVersion,
         cloud.mesh().time().writeCompression(), cloud.size() > 0
     );
+}
+
+
+template<class CloudType>
+void Foam::WallResuspension<CloudType>::writeHazard() const
+{
+    writeParcelField(hazardFieldName, hazard_);
+    if (coeffs_.aeroNoise == aeroNoiseType::lognormal)
+    {
+        writeParcelField(noiseFieldName, noiseY_);
+    }
 }
 
 

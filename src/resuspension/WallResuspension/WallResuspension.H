@@ -113,6 +113,7 @@ SourceFiles
 #include "OFstream.H"
 #include "volFields.H"
 #include <cstdint>
+#include <limits>
 
 namespace Foam
 {
@@ -132,8 +133,9 @@ private:
 
     typedef typename CloudType::parcelType parcelType;
 
-    //- Name of the per-parcel hazard field
+    //- Names of the per-parcel fields (hazard; OU state of lognormal noise)
     static const word hazardFieldName;
+    static const word noiseFieldName;
 
     // Coefficients (read once)
 
@@ -200,6 +202,11 @@ private:
         DynamicList<scalar> resisting_;
         DynamicList<scalar> dragArm_;
         DynamicList<scalar> liftArm_;
+        DynamicList<label> origProc_;   // identity of the parcel
+        DynamicList<label> origId_;
+        //- Lognormal noise only: the OU state Y [-] and the factor X [-]
+        DynamicList<scalar> noiseY_;
+        DynamicList<scalar> noiseX_;
         DynamicList<scalar> budget_;    // E = -ln xi [-]
         DynamicList<scalar> hazard_;    // integral of r dt so far [-]
         DynamicList<scalar> mass_;      // nParticle x parcel mass [kg]
@@ -261,8 +268,15 @@ private:
 
             //- Deposit face (index into the face arrays) of parcel p, or -1
             label depositFace(const parcelType& p) const;
-            //- Append a deposited parcel with hazard H to the arrays
-            void append(parcelType& p, label face, scalar hazard);
+            //- Append a deposited parcel with hazard H (and OU state Y of
+            //  the lognormal noise, drawn from its identity when not given)
+            void append
+            (
+                parcelType& p, label face, scalar hazard,
+                scalar noiseY = std::numeric_limits<scalar>::quiet_NaN()
+            );
+            //- Lognormal noise: advance every parcel's Y over the step
+            void advanceNoise(scalar dt);
             //- Move the new inactive parcels of the cloud into the arrays;
             //  returns the number of inactive parcels away from deposit walls
             label collectNewDeposit();
@@ -306,8 +320,12 @@ private:
 
         // Write
 
-            //- Per-parcel hazard field aligned with the cloud's parcels
+            //- Per-parcel fields aligned with the cloud's parcels
             void writeHazard() const;
+            void writeParcelField
+            (
+                const word& name, const UList<scalar>& values
+            ) const;
             //- Counters and deposit into the output properties
             void writeProperties();
             void writeFields() const;
@@ -317,7 +335,9 @@ private:
         {
             const label f = face_[i];
             const label j = i*nMech_ + m;
-            const scalar D = dragArm_[j]*dragScale_[f] + liftArm_[j]*liftScale_[f];
+            const scalar D =
+                (dragArm_[j]*dragScale_[f] + liftArm_[j]*liftScale_[f])
+               *(noiseX_.size() ? noiseX_[i] : scalar(1));
             return D > 0 ? hazardRate_[f]*shape_(resisting_[j]/D) : 0;
         }
 

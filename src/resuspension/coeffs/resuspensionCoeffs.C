@@ -32,6 +32,22 @@ Foam::resuspension::resuspensionCoeffs::resuspensionCoeffs
       ? (dict.allow("aeroCv"), scalar(0))
       : dict.scalarInRange("aeroCv", 0, true, 10, true, "[-]")
     ),
+    aeroCorrelationTime
+    (
+        aeroNoise == aeroNoiseType::lognormal
+      ? dict.scalarInRange("aeroCorrelationTime", 0, true, unbounded, true, "[s]")
+      : (dict.allow("aeroCorrelationTime"), scalar(0))
+    ),
+    burstCoefficient
+    (
+        frequencyModel == frequencyModelType::burst
+      ? dict.scalarInRangeOrDefault
+        (
+            "burstCoefficient", coefficients::burstFrequency, 0, false,
+            unbounded, true, "[-]"
+        )
+      : (dict.allow("burstCoefficient"), coefficients::burstFrequency)
+    ),
     seed(dict.wholeNumber("seed", 0, 2147483647, "[-]"))
 {
     if (mechanism == mechanismType::pulloff && lift == liftType::none)
@@ -55,5 +71,14 @@ void Foam::resuspension::resuspensionCoeffs::write(Ostream& os) const
         << ", frequencyModel " << frequencyModelTypeNames[frequencyModel]
         << ", frequency " << frequency << " Hz" << nl
         << "    aeroNoise " << aeroNoiseTypeNames[aeroNoise]
-        << ", aeroCv " << aeroCv << ", seed " << seed << endl;
+        << ", aeroCv " << aeroCv;
+    if (aeroNoise == aeroNoiseType::lognormal)
+    {
+        os  << ", aeroCorrelationTime " << aeroCorrelationTime << " s";
+    }
+    if (frequencyModel == frequencyModelType::burst)
+    {
+        os  << ", burstCoefficient " << burstCoefficient;
+    }
+    os  << ", seed " << seed << endl;
 }

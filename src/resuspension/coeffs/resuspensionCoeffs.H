@@ -15,11 +15,16 @@ Description
     mechanism            rolling;  // rolling | sliding | pulloff | all
     frictionCoefficient  0.5;      // static friction (sliding) [-], > 0
     lift                 none;     // none | leighton-acrivos | hall
-    frequencyModel       constant; // constant | burst (0.00658 u*^2/nu)
+    frequencyModel       constant; // constant | burst (c u*^2/nu)
+    burstCoefficient     0.00658;  // c [-] > 0 of burst (default Reeks & Hall;
+                                   // resusfoam wallstats measures it)
     frequency            100;      // k [Hz], > 0 (frequencyModel constant)
-    aeroNoise            none;     // none | quenched | annealed (RANS);
-                                   // none for LES (the shear fluctuates)
+    aeroNoise            none;     // none | quenched | annealed | lognormal
+                                   // (RANS); none for LES (the shear fluctuates)
     aeroCv               0.2;      // rms/mean of drag and lift [-], >= 0
+    aeroCorrelationTime  0.01;     // tau [s] >= 0 of lognormal (OU in log
+                                   // space, docs/noise.md): 0 = independent
+                                   // per step, large = frozen per parcel
     seed                 1;        // random stream seed, whole number >= 0
     \endverbatim
 
@@ -49,6 +54,8 @@ struct resuspensionCoeffs
     scalar frequency = 0;
     aeroNoiseType aeroNoise = aeroNoiseType::none;
     scalar aeroCv = 0;
+    scalar aeroCorrelationTime = 0;
+    scalar burstCoefficient = coefficients::burstFrequency;
     label seed = 0;
 
     //- Unset (every value is read by the constructor below)
@@ -65,7 +72,7 @@ struct resuspensionCoeffs
     scalar k(const fluidState& f, scalar uTau) const
     {
         return frequencyModel == frequencyModelType::burst
-            ? burstFrequency(f, uTau) : frequency;
+            ? burstFrequency(f, uTau, burstCoefficient) : frequency;
     }
 
     //- Write the coefficients (log)

@@ -27,6 +27,7 @@ Foam::resuspension::aeroNoiseTypeNames
     { aeroNoiseType::none, "none" },
     { aeroNoiseType::quenched, "quenched" },
     { aeroNoiseType::annealed, "annealed" },
+    { aeroNoiseType::lognormal, "lognormal" },
 });
 
 const Foam::Enum<Foam::resuspension::frequencyModelType>
@@ -278,6 +279,45 @@ Foam::scalar Foam::resuspension::burstFrequency
 )
 {
     return coefficients::burstFrequency*frictionVelocity*frictionVelocity/f.kinematicViscosity;
+}
+
+
+Foam::scalar Foam::resuspension::burstFrequency
+(
+    const fluidState& f, scalar frictionVelocity, scalar coefficient
+)
+{
+    return coefficient*frictionVelocity*frictionVelocity/f.kinematicViscosity;
+}
+
+
+void Foam::resuspension::ouStepCoefficients
+(
+    scalar dt, scalar tau, scalar& a, scalar& b
+)
+{
+    if (!(tau > 0))
+    {
+        a = 0;
+        b = 1;
+    }
+    else if (std::isinf(tau))
+    {
+        a = 1;
+        b = 0;
+    }
+    else
+    {
+        a = std::exp(-dt/tau);
+        b = std::sqrt(-std::expm1(-2*dt/tau));
+    }
+}
+
+
+Foam::scalar Foam::resuspension::lognormalAeroFactor(scalar cv, scalar y)
+{
+    const scalar s2 = std::log1p(cv*cv);
+    return std::exp(std::sqrt(s2)*y - 0.5*s2);
 }
 
 

@@ -94,7 +94,7 @@ enum class liftType { none, leightonAcrivos, hall };
 extern const Enum<liftType> liftTypeNames;
 
 //- Aerodynamic force fluctuation treatment
-enum class aeroNoiseType { none, quenched, annealed };
+enum class aeroNoiseType { none, quenched, annealed, lognormal };
 extern const Enum<aeroNoiseType> aeroNoiseTypeNames;
 
 //- Frequency factor k
@@ -247,6 +247,22 @@ public:
 
 //- Burst frequency 0.00658 u*^2/nu [Hz]
 scalar burstFrequency(const fluidState& f, scalar frictionVelocity);
+
+//- Burst frequency c u*^2/nu with a coefficient c [-] (wallstats) [Hz]
+scalar burstFrequency
+(
+    const fluidState& f, scalar frictionVelocity, scalar coefficient
+);
+
+//- Exact step of the unit-variance Ornstein-Uhlenbeck process of the
+//  lognormal aerodynamic noise (docs/noise.md): Y' = a Y + b Z with
+//  a = exp(-dt/tau), b = sqrt(-expm1(-2 dt/tau)); tau = 0: a = 0, b = 1;
+//  tau = inf: a = 1, b = 0
+void ouStepCoefficients(scalar dt, scalar tau, scalar& a, scalar& b);
+
+//- Lognormal aerodynamic factor X = exp(sigma y - sigma^2/2), sigma^2 =
+//  ln(1 + cv^2) (E[X] = 1, std X = cv) [-]
+scalar lognormalAeroFactor(scalar cv, scalar y);
 
 //- Log-normal adhesion from a standard normal deviate z [N]
 scalar adhesionForce(scalar meanAdhesion, scalar spread, scalar z);

@@ -13,8 +13,13 @@ Description
     adhesionForce(adhesion_force, 0.5, z) for z = -1 and 2, which the test
     compares with resusfoam.physics.
 
+    With --lognormal it evaluates the lognormal noise's exact OU step on
+    tests/data/lognormal_noise_vectors.csv (columns cv,tau,dt,y_prev,z) and
+    prints cv,tau,dt,y_prev,z,a,y_next,x (docs/noise.md).
+
 Usage
     resusFoamPhysicsVectors tests/data/physics_vectors.csv [aeroCv]
+    resusFoamPhysicsVectors --lognormal tests/data/lognormal_noise_vectors.csv
 
 \*---------------------------------------------------------------------------*/
 
@@ -39,8 +44,51 @@ static std::vector<std::string> split(const std::string& line)
     return out;
 }
 
+static int lognormalVectors(const char* path)
+{
+    std::ifstream in(path);
+    if (!in)
+    {
+        std::cerr << "cannot open " << path << std::endl;
+        return 2;
+    }
+    std::string line;
+    std::getline(in, line);
+    const std::vector<std::string> header = split(line);
+    std::map<std::string, size_t> col;
+    for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+    for (const char* need : {"cv", "tau", "dt", "y_prev", "z"})
+    {
+        if (!col.count(need))
+        {
+            std::cerr << "missing column " << need << std::endl;
+            return 2;
+        }
+    }
+    std::cout << "cv,tau,dt,y_prev,z,a,y_next,x\n" << std::setprecision(17);
+    while (std::getline(in, line))
+    {
+        if (line.empty()) continue;
+        const std::vector<std::string> v = split(line);
+        auto num = [&](const char* k) { return std::stod(v.at(col[k])); };
+        scalar a, b;
+        ouStepCoefficients(num("dt"), num("tau"), a, b);
+        const scalar y = a*num("y_prev") + b*num("z");
+        std::cout << v.at(col["cv"]) << ',' << v.at(col["tau"]) << ','
+            << v.at(col["dt"]) << ',' << v.at(col["y_prev"]) << ','
+            << v.at(col["z"]) << ',' << a << ',' << y << ','
+            << lognormalAeroFactor(num("cv"), y) << '\n';
+    }
+    return 0;
+}
+
+
 int main(int argc, char* argv[])
 {
+    if (argc == 3 && std::string(argv[1]) == "--lognormal")
+    {
+        return lognormalVectors(argv[2]);
+    }
     if (argc != 2 && argc != 3)
     {
         std::cerr << "usage: resusFoamPhysicsVectors VECTORS.csv [aeroCv]"
