@@ -2,9 +2,10 @@
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 from pathlib import Path
+
+from resusfoam.foam.clone import clone_case
 
 ROOT = Path(__file__).resolve().parents[1]
 OFENV = ROOT / ".cache" / "ofenv.sh"
@@ -36,10 +37,8 @@ def foam(cmd: str, cwd: Path, check: bool = True, timeout: float = 1200,
 
 
 def copy_case(name: str, dst: Path) -> Path:
-    """Fresh copy of cases/<name> (without run output) into dst."""
-    src = ROOT / "cases" / name
-    shutil.copytree(src, dst, ignore=shutil.ignore_patterns("processor*", "postProcessing", "log.*", "polyMesh"))
-    return dst
+    """Fresh copy of cases/<name> (inputs and top-level scripts, without meshes or run output) into dst."""
+    return clone_case(ROOT / "cases" / name, dst, scripts=True)
 
 
 def set_entry(case: Path, file: str, entry: str, value: str) -> None:
@@ -55,17 +54,11 @@ def read_csv(path: Path) -> dict[str, "np.ndarray"]:
 
 
 def fresh_case(name: str, dst: Path) -> Path:
-    """Copy cases/<name>'s inputs only (Allrun, Allclean, scripts, 0/constant/system/initial, without meshes or
+    """Copy cases/<name>'s inputs (Allrun, Allclean, scripts, 0/constant/system/initial, without meshes or
     run output) into dst, a directory that must not exist yet."""
-    src = ROOT / "cases" / name
-    dst.mkdir(parents=True)
-    for f in src.iterdir():
-        if f.is_file() and (f.name in ("Allrun", "Allclean") or f.suffix == ".py"):
-            shutil.copy2(f, dst / f.name)
-    for sub in ("0", "constant", "system", "initial"):
-        if (src / sub).is_dir():
-            shutil.copytree(src / sub, dst / sub, ignore=shutil.ignore_patterns("polyMesh", "uniform", "lagrangian"))
-    return dst
+    if dst.exists():
+        raise FileExistsError(dst)
+    return clone_case(ROOT / "cases" / name, dst, scripts=True)
 
 
 def dean_u_tau(bulk_velocity, height: float, kinematic_viscosity: float):

@@ -8,7 +8,6 @@ Every other case must exit 2, print no traceback, and leave ``{o}`` empty (no pa
 """
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -154,15 +153,13 @@ REPRODUCTIONS = {
     "kmc-series-directory", "compare-out-parent-is-file", "kmc-series-bom", "study-spec-empty-json",
 }
 
-_CASE_FILES = ("0", "constant", "system")
-
 
 def _copy_case(dst: Path) -> Path:
-    src = ROOT / "cases" / "channelRANS"
-    dst.mkdir(parents=True)
-    for sub in _CASE_FILES:
-        shutil.copytree(src / sub, dst / sub, ignore=shutil.ignore_patterns("polyMesh", "lagrangian", "uniform"))
-    return dst
+    from resusfoam.foam.clone import clone_case
+
+    if dst.exists():
+        raise FileExistsError(dst)
+    return clone_case(ROOT / "cases" / "channelRANS", dst)
 
 
 def _dat_rows(n: int = 30) -> list[list[float]]:

@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import json
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -242,11 +241,9 @@ def test_lock_of_a_reused_pid_is_not_killed(fake_foam, tmp_path):
 @pytest.mark.foam
 def test_sigterm_to_real_run_np2_leaves_nothing(tmp_path):
     """The real thing: `resusfoam run --np 2` on channelRANS, SIGTERM while pimpleKinematicParcelFoam runs."""
-    case = tmp_path / "c"
-    src = ROOT / "cases" / "channelRANS"
-    case.mkdir()
-    for sub in ("0", "constant", "system"):
-        shutil.copytree(src / sub, case / sub, ignore=shutil.ignore_patterns("polyMesh", "lagrangian", "uniform"))
+    from resusfoam.foam.clone import clone_case
+
+    case = clone_case(ROOT / "cases" / "channelRANS", tmp_path / "c")
     env = dict(os.environ, RESUSFOAM_ROOT=str(ROOT), PYTHONPATH=str(ROOT / "lib"))
     proc = subprocess.Popen(RESUSFOAM + ["run", str(case), "--np", "2", "--spin-up", "0", "--quiet"], env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from resusfoam.errors import InputError
-from resusfoam.study import load_spec
+from resusfoam.foam.study import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 RESUSFOAM = [sys.executable, "-m", "resusfoam.cli"]

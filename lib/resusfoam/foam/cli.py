@@ -96,7 +96,7 @@ def _compare(args: argparse.Namespace) -> int:
 
 
 def _study(args: argparse.Namespace) -> int:
-    from ..study import run_study
+    from .study import run_study
 
     check_output("--out", args.out, directory=True)
     res = run_study(args.spec, jobs=args.jobs, retry_failed=args.retry_failed, progress=not args.quiet,
@@ -208,7 +208,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "study", formatter_class=fmt,
         help="scripted ramp study from a TOML (or YAML) spec: cloned cases, parallel runs, resumable",
         description="Run every point of the spec's grid/list as a clone of the base case (see "
-        "resusfoam.study and cases/study-example/study.toml for the keys). Points run in parallel up to "
+        "resusfoam.foam.study and cases/study-example/study.toml for the keys). Points run in parallel up to "
         "--jobs; finished points are never redone; an interrupted study resumes where it stopped; a failed "
         "point is recorded (status, error) and the others go on. Results: <study dir>/results.csv "
         "(u* at 10/50/90 %% removal, CFD and 0D KMC, per point) and summary plots.")

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 import re
+import shlex
 import shutil
 import signal
 import subprocess
@@ -291,6 +292,12 @@ def _latest_time(case: Path, np_: int) -> float:
     return max(t) if t else 0.0
 
 
+def mpi_launcher(np: int) -> list[str]:
+    """``mpirun -np N``, or ``$RESUSFOAM_MPIRUN -n N`` when set (``srun --mpi=pmix`` inside a Slurm job)."""
+    custom = os.environ.get("RESUSFOAM_MPIRUN", "").strip()
+    return shlex.split(custom) + ["-n", str(np)] if custom else ["mpirun", "-np", str(np)]
+
+
 def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, progress: bool = True,
              reconstruct: bool = True, on_spawn=None) -> dict[str, float]:
     """Run ``case`` as described in the module docstring; returns wall times per step [s].
@@ -320,7 +327,7 @@ def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, pro
                                              on_spawn=on_spawn)
 
     def cmd(a: str) -> list[str]:
-        return ["mpirun", "-np", str(np), a, "-parallel"] if par else [a]
+        return mpi_launcher(np) + [a, "-parallel"] if par else [a]
 
     hold = find_spin_up(case) if spin_up is None else float(spin_up)
     if hold > 0 and _latest_time(case, np) < hold * (1 - 1e-9):

@@ -40,7 +40,6 @@ import itertools
 import json
 import os
 import re
-import shutil
 import signal
 import sys
 import threading
@@ -50,7 +49,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .errors import InputError
+from ..errors import InputError
+from .clone import clone_case
 
 __all__ = ["Study", "StudyResult", "load_spec", "run_study"]
 
@@ -110,7 +110,7 @@ def _check_value(name: str, value: Any, where: str) -> None:
     """A spec value: finite numbers, integers where the library reads a label, non-empty words and entries."""
     import math
 
-    from .inputs import foam_value
+    from ..inputs import foam_value
 
     if isinstance(value, bool):
         raise InputError(where, f"expected a number or a word, got {value!r}")
@@ -142,7 +142,7 @@ def _check_value(name: str, value: Any, where: str) -> None:
 
 def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None = None) -> Study:
     """Read and check a study spec; every error names the spec entry."""
-    from .inputs import read_text
+    from ..inputs import read_text
 
     p = Path(path)
     text = read_text("SPEC", p)
@@ -178,7 +178,7 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
     if "base" not in spec:
         raise InputError("spec: base", "missing (the case to clone)")
     base = (p.parent / str(spec["base"])).resolve()
-    from .foam.case import check_library
+    from .case import check_library
 
     try:
         check_library(base)
@@ -231,7 +231,7 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
             if k not in merged:
                 raise InputError(f"spec: ramp.{k}", f"missing (needed by point {i})")
         if "material" in pt:
-            from .materials import get_material
+            from ..materials import get_material
 
             try:
                 get_material(str(pt["material"]))
@@ -252,19 +252,11 @@ def _write_json(path: Path, data: dict[str, Any]) -> None:
     tmp.replace(path)
 
 
-def _clone(base: Path, dst: Path) -> None:
-    if dst.exists():
-        shutil.rmtree(dst)
-    dst.mkdir(parents=True)
-    for sub in ("0", "constant", "system"):
-        shutil.copytree(base / sub, dst / sub, ignore=shutil.ignore_patterns("polyMesh", "uniform", "lagrangian"))
-
-
 def apply_point(case: Path, study: Study, pt: dict[str, Any]) -> None:
     """Write a point's parameters into its cloned case (textual edits only)."""
-    from .foam import dictedit as de
-    from .foam.case import models
-    from .foam.ramp import apply_ramp
+    from . import dictedit as de
+    from .case import models
+    from .ramp import apply_ramp
 
     params = {**study.fixed, **pt}
     r = {**study.ramp, **{k: params[k] for k in RAMP_KEYS if k in params}}
@@ -279,7 +271,7 @@ def apply_point(case: Path, study: Study, pt: dict[str, Any]) -> None:
         edits.setdefault(file, []).append(("value", entry, str(value)))
 
     if "material" in params:
-        from .materials import get_material
+        from ..materials import get_material
 
         m = get_material(str(params["material"]))
         add(cp, f"{base}/contactRadius", f"{m.contact_radius:.6g}")
@@ -305,14 +297,14 @@ _STOP = threading.Event()
 
 def _run_point(study: Study, i: int, pt: dict[str, Any], pdir: Path, state: dict[str, Any],
                on_spawn=None) -> dict[str, Any]:
-    from .foam.collect import collect_case
-    from .foam.compare import compare_case
-    from .foam.run import run_case
+    from .collect import collect_case
+    from .compare import compare_case
+    from .run import run_case
 
     t0 = time.monotonic()
     case = pdir / "case"
     try:
-        _clone(study.base, case)
+        clone_case(study.base, case, replace=True)
         apply_point(case, study, pt)
         timings = run_case(case, np=study.np, progress=False, on_spawn=on_spawn)
         collect_case(case)
@@ -363,7 +355,7 @@ def _results(study: Study, states: list[tuple[str, dict[str, Any]]]) -> tuple[Pa
 def _plots(study: Study, states: list[tuple[str, dict[str, Any]]]) -> None:
     import numpy as np
 
-    from .plots import Curve, plot_curves
+    from ..plots import Curve, plot_curves
 
     curves = []
     for slug, s in states:
@@ -390,7 +382,7 @@ LOCK_NAME = "lock.json"
 
 
 def _start_time(pid: int) -> int | None:
-    from .foam.run import process_stat
+    from .run import process_stat
 
     st = process_stat(pid)
     return None if st is None else st[2]
@@ -398,7 +390,7 @@ def _start_time(pid: int) -> int | None:
 
 def _pid_alive(pid: int, start: int | None) -> bool:
     """``pid`` exists, is not a zombie, and (if ``start`` is given) started at ``start`` (not a reused pid)."""
-    from .foam.run import process_stat
+    from .run import process_stat
 
     st = process_stat(int(pid))
     return st is not None and st[0] != "Z" and (start is None or st[2] == start)
@@ -454,7 +446,7 @@ class PointLock:
             print(f"study: point {slug}: stopping {len(alive)} solver process group(s) left by an earlier run "
                   f"(pgid {', '.join(str(g['pgid']) for g in alive)})", file=sys.stderr, flush=True)
         if not _stop_groups(groups):
-            from .errors import RunFailure
+            from ..errors import RunFailure
 
             raise RunFailure(f"point {slug}: cannot stop the solver processes of an earlier run (lock {path})")
         path.unlink(missing_ok=True)
@@ -462,7 +454,7 @@ class PointLock:
 
 def _group_is_ours(g: dict[str, Any]) -> bool:
     """The recorded process group still exists (and its leader's pid was not reused by another process)."""
-    from .foam.run import group_alive, process_stat
+    from .run import group_alive, process_stat
 
     pgid = int(g["pgid"])
     st = process_stat(pgid)
@@ -472,7 +464,7 @@ def _group_is_ours(g: dict[str, Any]) -> bool:
 
 
 def _stop_groups(groups: list[dict[str, Any]]) -> bool:
-    from .foam.run import kill_group
+    from .run import kill_group
 
     ok = True
     for g in groups:
@@ -508,7 +500,7 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
     running points are recorded ``interrupted`` (point.json and results.csv), and the KeyboardInterrupt is
     re-raised. A resumed study checks each point's lock file first (:class:`PointLock`).
     """
-    from .foam import run as frun
+    from . import run as frun
 
     _STOP.clear()  # a previous interrupted call in this process must not stop this one
     frun.reset()
@@ -579,7 +571,7 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
         signal.getsignal(signal.SIGTERM) in (signal.SIG_DFL, None)
     old_handler = signal.getsignal(signal.SIGTERM)
     if own_handler:  # called from Python, not through the CLI (which turns SIGTERM into an Interrupted)
-        from .inputs import Interrupted
+        from ..inputs import Interrupted
 
         def on_term(signum: int, frame: Any) -> None:  # noqa: ARG001
             raise Interrupted(signum)
