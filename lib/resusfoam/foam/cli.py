@@ -100,7 +100,7 @@ def _study(args: argparse.Namespace) -> int:
 
     check_output("--out", args.out, directory=True)
     res = run_study(args.spec, jobs=args.jobs, retry_failed=args.retry_failed, progress=not args.quiet,
-                    out=args.out)
+                    out=args.out, executor=args.executor)
     print(f"study {res.directory}: {res.done} done, {res.failed} failed, {res.skipped} already done; "
           f"results {res.csv}")
     return 0 if res.failed == 0 else 1
@@ -217,6 +217,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="points run at once (default: the spec's 'jobs', else cores // ranks per point)")
     p.add_argument("--out", default=None, help="study directory (default: the spec's 'directory')")
     p.add_argument("--retry-failed", action="store_true", help="run points recorded as failed again")
+    p.add_argument("--executor", choices=("local", "slurm"), default=None,
+                   help="where the points run: here, or one Slurm batch job per point with its MPI ranks "
+                   "through srun (default: the spec's 'executor', else local; see docs/slurm.md)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_study)
 

@@ -5,7 +5,13 @@ Spec (TOML; YAML if PyYAML is installed), paths relative to the spec file::
     base = "../channelRANS"          # case to clone (0/, constant/, system/ are copied)
     directory = "study-output"       # study directory (default: <spec stem>)
     np = 1                           # MPI ranks per point
-    jobs = 2                         # points at once (default: cores // np)
+    jobs = 2                         # points at once (default: cores // np; slurm: every point)
+    executor = "local"               # or "slurm": every point is a batch job (--executor overrides)
+    [slurm]                          # optional, executor "slurm" only
+    partition = "debug"              # sbatch --partition (default: the cluster's default)
+    time = "01:00:00"                # sbatch --time
+    mpi = "pmix"                     # MPI ranks start with srun --mpi=<mpi> -n np (default pmix)
+    sbatch_args = ["--exclusive"]    # anything else for sbatch
     [ramp]                           # defaults of the ramp parameters below
     start = 1.5                      # inlet speed at t = 0 [m/s]
     end = 12.0                       # inlet speed at the end of the ramp [m/s]
@@ -28,7 +34,15 @@ Each point lives in ``<directory>/points/<NNN>_<slug>/`` with ``point.json`` (pa
 ``lock.json`` (the study's pid and start time, and every solver process group it started). A finished point is
 never redone; a point found ``running`` or ``interrupted`` is cloned afresh and rerun, but only after its lock
 shows that no earlier study still runs it and that no solver group of it is alive (those are stopped first);
-a failed point is recorded and the others go on (``--retry-failed`` reruns it). Status is written in one place
+a failed point is recorded and the others go on (``--retry-failed`` reruns it).
+
+Executors. ``local`` runs the points here, ``jobs`` at once. ``slurm`` (see :mod:`.slurm` and docs/slurm.md)
+clones and edits each point here, then submits it as one batch job (``sbatch --ntasks=np``) that runs the
+solver, with its MPI ranks through ``srun``, and the collect/compare step, and writes ``result.json`` into the
+point directory; the study waits for the jobs and records every status itself (the point directory must be on
+a file system the compute nodes see). All pending points are submitted at once unless ``jobs`` is given. The
+lock file records the job id: an interrupted study cancels its jobs (``scancel``), and a resumed one cancels a
+job left by a study that died and redoes its point, or takes the result of a job that finished meanwhile. Status is written in one place
 (point.json, then results.csv from the same state), so the two never disagree. ``<directory>/results.csv``
 (rewritten atomically at every status change)
 has one row per point: parameters, status, u* at 10/50/90 % removal for the CFD and the 0D KMC, final fraction,
@@ -49,7 +63,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
+from ..errors import InputError, RunFailure
 from .clone import clone_case
 
 __all__ = ["Study", "StudyResult", "load_spec", "run_study"]
@@ -74,6 +88,9 @@ class Study:
     ramp: dict[str, Any]
     fixed: dict[str, Any]
     points: list[dict[str, Any]]
+    executor: str = "local"
+    slurm: dict[str, Any] = field(default_factory=dict)
+    jobs_given: bool = True
 
 
 @dataclass
@@ -140,7 +157,11 @@ def _check_value(name: str, value: Any, where: str) -> None:
     raise InputError(where, f"expected a number, a word or a list, got {value!r}")
 
 
-def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None = None) -> Study:
+EXECUTORS = ("local", "slurm")
+
+
+def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None = None,
+              executor: str | None = None) -> Study:
     """Read and check a study spec; every error names the spec entry."""
     from ..inputs import read_text
 
@@ -171,7 +192,7 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
             raise InputError("SPEC", f"{p}: {exc}") from None
     if not isinstance(spec, dict):
         raise InputError("SPEC", f"{p}: expected a table of keys (base, ramp, grid, ...), got {type(spec).__name__}")
-    known = {"base", "directory", "np", "jobs", "ramp", "set", "grid", "points"}
+    known = {"base", "directory", "np", "jobs", "ramp", "set", "grid", "points", "executor", "slurm"}
     for k in spec:
         if k not in known:
             raise InputError(f"spec: {k}", f"unknown key (known: {', '.join(sorted(known))})")
@@ -192,6 +213,13 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
     j = jobs if jobs is not None else spec.get("jobs", max(1, ncores // np_))
     if not isinstance(j, int) or j < 1:
         raise InputError("--jobs" if jobs is not None else "spec: jobs", f"must be an integer >= 1, got {j!r}")
+    ex = executor if executor is not None else spec.get("executor", "local")
+    if ex not in EXECUTORS:
+        raise InputError("--executor" if executor is not None else "spec: executor",
+                         f"must be one of {', '.join(EXECUTORS)}, got {ex!r}")
+    from .slurm import check_slurm_options
+
+    slurm_opts = check_slurm_options(spec.get("slurm", {}))
     ramp = dict(spec.get("ramp", {}))
     for k in ramp:
         if k not in RAMP_KEYS + ("patch",):
@@ -211,8 +239,8 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
             _check_param(k, f"spec: grid.{k}")
             if not isinstance(grid[k], list) or not grid[k]:
                 raise InputError(f"spec: grid.{k}", "must be a non-empty list")
-            for j, v in enumerate(grid[k]):
-                _check_value(k, v, f"spec: grid.{k}[{j}]")
+            for jv, v in enumerate(grid[k]):
+                _check_value(k, v, f"spec: grid.{k}[{jv}]")
         for combo in itertools.product(*(grid[k] for k in names)):
             points.append(dict(zip(names, combo)))
     elif "points" in spec:
@@ -237,7 +265,8 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
                 get_material(str(pt["material"]))
             except InputError as exc:
                 raise InputError(f"spec: point {i} material", str(exc)) from None
-    return Study(p, base, directory, np_, j, ramp, fixed, points)
+    return Study(p, base, directory, np_, j, ramp, fixed, points, executor=ex, slurm=slurm_opts,
+                 jobs_given=jobs is not None or "jobs" in spec)
 
 
 def _slug(i: int, pt: dict[str, Any]) -> str:
@@ -295,33 +324,110 @@ def apply_point(case: Path, study: Study, pt: dict[str, Any]) -> None:
 _STOP = threading.Event()
 
 
-def _run_point(study: Study, i: int, pt: dict[str, Any], pdir: Path, state: dict[str, Any],
-               on_spawn=None) -> dict[str, Any]:
+def _evaluate(case: Path, np: int, on_spawn=None) -> tuple[dict[str, Any], dict[str, float]]:
+    """Run a prepared point case, collect it and compare it with the 0D model: (results, step timings)."""
     from .collect import collect_case
     from .compare import compare_case
     from .run import run_case
 
+    timings = run_case(case, np=np, progress=False, on_spawn=on_spawn)
+    collect_case(case)
+    cmp = compare_case(case, out_png=case / "resuspension.png")
+    res = {
+        "u10_cfd": cmp.u_at_fraction("cfd", 0.9), "u50_cfd": cmp.u_at_fraction("cfd", 0.5),
+        "u90_cfd": cmp.u_at_fraction("cfd", 0.1), "u10_kmc": cmp.u_at_fraction("kmc", 0.9),
+        "u50_kmc": cmp.u_at_fraction("kmc", 0.5), "u90_kmc": cmp.u_at_fraction("kmc", 0.1),
+        "final_fraction_cfd": float(cmp.fraction_cfd[-1]), "final_fraction_kmc": float(cmp.fraction_kmc[-1]),
+        "max_abs_z": cmp.max_abs_z,
+    }
+    return res, timings
+
+
+RESULT_NAME = "result.json"
+#: seconds between two looks at a Slurm job's state
+SLURM_POLL = 1.0
+
+
+def _run_point(study: Study, i: int, pt: dict[str, Any], pdir: Path, state: dict[str, Any],
+               on_spawn=None, on_submit=None) -> dict[str, Any]:
     t0 = time.monotonic()
     case = pdir / "case"
     try:
         clone_case(study.base, case, replace=True)
         apply_point(case, study, pt)
-        timings = run_case(case, np=study.np, progress=False, on_spawn=on_spawn)
-        collect_case(case)
-        cmp = compare_case(case, out_png=case / "resuspension.png")
-        res = {
-            "u10_cfd": cmp.u_at_fraction("cfd", 0.9), "u50_cfd": cmp.u_at_fraction("cfd", 0.5),
-            "u90_cfd": cmp.u_at_fraction("cfd", 0.1), "u10_kmc": cmp.u_at_fraction("kmc", 0.9),
-            "u50_kmc": cmp.u_at_fraction("kmc", 0.5), "u90_kmc": cmp.u_at_fraction("kmc", 0.1),
-            "final_fraction_cfd": float(cmp.fraction_cfd[-1]), "final_fraction_kmc": float(cmp.fraction_kmc[-1]),
-            "max_abs_z": cmp.max_abs_z,
-        }
+        if study.executor == "slurm":
+            return _run_point_slurm(study, pdir, state, on_submit, t0)
+        res, timings = _evaluate(case, study.np, on_spawn=on_spawn)
         state.update(status="done", results=res, timings=timings, wall_time=time.monotonic() - t0, error=None)
     except BaseException as exc:  # noqa: BLE001 - a failed point is recorded, the others go on
         if _STOP.is_set() or isinstance(exc, KeyboardInterrupt):
             raise  # interrupted: the point stays 'running' and is redone on resume
         state.update(status="failed", error=f"{type(exc).__name__}: {exc}", wall_time=time.monotonic() - t0)
     return state
+
+
+def _run_point_slurm(study: Study, pdir: Path, state: dict[str, Any], on_submit, t0: float) -> dict[str, Any]:
+    """Submit the prepared point as a batch job, wait for it, and take its result.json into ``state``."""
+    from .run import tail
+    from .slurm import FINISHED, job_state, submit_point
+
+    (pdir / RESULT_NAME).unlink(missing_ok=True)
+    jobid = submit_point(pdir, pdir.name, study.np, study.slurm)
+    if on_submit is not None:
+        on_submit(jobid)
+    state["slurm_job"] = jobid
+    while True:
+        if _STOP.is_set():
+            raise KeyboardInterrupt("study stopped")
+        js, code = job_state(jobid)
+        if js in FINISHED:
+            break
+        time.sleep(SLURM_POLL)
+    got = _read_result(pdir, jobid)
+    if got is None:
+        raise RunFailure(f"Slurm job {jobid} ended ({js} {code}) without {RESULT_NAME}; "
+                         f"{pdir / f'slurm-{jobid}.out'}:\n{tail(pdir / f'slurm-{jobid}.out', 15)}")
+    state.update(got, queued_and_run=time.monotonic() - t0)
+    return state
+
+
+def _read_result(pdir: Path, jobid: str | None) -> dict[str, Any] | None:
+    """The result a point's job wrote (status, results, timings, wall_time, error), if it is this job's."""
+    try:
+        got = json.loads((pdir / RESULT_NAME).read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(got, dict) or got.get("status") not in ("done", "failed"):
+        return None
+    if jobid is not None and str(got.get("slurm_job")) != str(jobid):
+        return None
+    return {k: got.get(k) for k in ("status", "results", "timings", "wall_time", "error", "host", "slurm_job")}
+
+
+def run_point_job(pdir: str | Path, np: int) -> int:
+    """Body of a Slurm job (``python -m resusfoam.foam.study --job PDIR --np N``): evaluate ``PDIR/case`` and
+    write ``PDIR/result.json`` (atomically). SIGTERM (scancel) stops the solver groups and writes nothing."""
+    import platform
+
+    from ..inputs import install_signal_handlers
+
+    install_signal_handlers()
+    pdir = Path(pdir)
+    jobid = os.environ.get("SLURM_JOB_ID")
+    t0 = time.monotonic()
+    out: dict[str, Any] = {"slurm_job": jobid, "host": platform.node()}
+    try:
+        res, timings = _evaluate(pdir / "case", int(np))
+        out.update(status="done", results=res, timings=timings, error=None)
+    except KeyboardInterrupt:
+        print("resusfoam study job: interrupted, no result written", file=sys.stderr, flush=True)
+        return 143
+    except Exception as exc:  # noqa: BLE001 - recorded as the point's error
+        out.update(status="failed", error=f"{type(exc).__name__}: {exc}")
+    out["wall_time"] = time.monotonic() - t0
+    _write_json(pdir / RESULT_NAME, out)
+    print(f"resusfoam study job: point {pdir.name} {out['status']} in {out['wall_time']:.1f} s", flush=True)
+    return 0
 
 
 def _results(study: Study, states: list[tuple[str, dict[str, Any]]]) -> tuple[Path, list[dict[str, Any]]]:
@@ -418,9 +524,16 @@ class PointLock:
                                         "cmd": " ".join(map(str, proc.args))[:200]})
             _write_json(self.path, self.data)
 
+    def add_job(self, jobid: str) -> None:
+        """A Slurm job that runs the point (executor slurm)."""
+        with self._lock:
+            self.data.setdefault("slurm_jobs", []).append(str(jobid))
+            _write_json(self.path, self.data)
+
     def stop_groups(self) -> bool:
-        """Stop every recorded group still alive; True if none is left."""
-        return _stop_groups(self.data.get("groups", []))
+        """Stop every recorded group and cancel every recorded Slurm job still alive; True if none is left."""
+        ok = _stop_groups(self.data.get("groups", []))
+        return _cancel_jobs(self.data.get("slurm_jobs", [])) and ok
 
     def release(self) -> None:
         if self.stop_groups():
@@ -435,6 +548,7 @@ class PointLock:
         try:
             data = json.loads(path.read_text())
             owner, groups = int(data["study_pid"]), list(data.get("groups", []))
+            jobs = [str(j) for j in data.get("slurm_jobs", [])]
         except (OSError, ValueError, KeyError, TypeError):
             raise InputError("SPEC", f"point {slug}: unreadable lock file {path}; make sure no solver of it runs, "
                                      "then delete the file") from None
@@ -446,9 +560,17 @@ class PointLock:
             print(f"study: point {slug}: stopping {len(alive)} solver process group(s) left by an earlier run "
                   f"(pgid {', '.join(str(g['pgid']) for g in alive)})", file=sys.stderr, flush=True)
         if not _stop_groups(groups):
-            from ..errors import RunFailure
-
             raise RunFailure(f"point {slug}: cannot stop the solver processes of an earlier run (lock {path})")
+        if jobs:
+            from .slurm import job_alive
+
+            alive_jobs = [j for j in jobs if job_alive(j)]
+            if alive_jobs and progress:
+                print(f"study: point {slug}: cancelling Slurm job(s) {', '.join(alive_jobs)} left by an earlier run",
+                      file=sys.stderr, flush=True)
+            if not _cancel_jobs(alive_jobs):
+                raise RunFailure(f"point {slug}: cannot cancel Slurm job(s) {', '.join(alive_jobs)} of an earlier "
+                                 f"run (lock {path})")
         path.unlink(missing_ok=True)
 
 
@@ -461,6 +583,14 @@ def _group_is_ours(g: dict[str, Any]) -> bool:
     if st is not None and g.get("start") is not None and st[2] != g["start"]:
         return False  # the pid is another process now: the recorded group ended (pgids are not reused while alive)
     return group_alive(pgid)
+
+
+def _cancel_jobs(jobs: list[str]) -> bool:
+    if not jobs:
+        return True
+    from .slurm import cancel_jobs
+
+    return cancel_jobs([str(j) for j in jobs])
 
 
 def _stop_groups(groups: list[dict[str, Any]]) -> bool:
@@ -493,7 +623,7 @@ class _Book:
 
 
 def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool = False, progress: bool = True,
-              out: str | Path | None = None) -> StudyResult:
+              out: str | Path | None = None, executor: str | None = None) -> StudyResult:
     """Run (or resume) the study of ``spec``; returns counts and the results path.
 
     Interrupted (Ctrl-C, SIGTERM through :mod:`resusfoam.inputs`): every solver process group is stopped, the
@@ -504,7 +634,7 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
 
     _STOP.clear()  # a previous interrupted call in this process must not stop this one
     frun.reset()
-    study = load_spec(spec, out=out, jobs=jobs)
+    study = load_spec(spec, out=out, jobs=jobs, executor=executor)
     pts_dir = study.directory / "points"
     slugs = [_slug(i, pt) for i, pt in enumerate(study.points)]
     # before anything is written: no other study may be running these points, no old solver may be alive
@@ -532,6 +662,16 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
             states[slug] = old
             res.failed += 1
             continue
+        if old and old.get("status") == "running" and old.get("params") == pt and old.get("slurm_job"):
+            got = _read_result(pdir, old["slurm_job"])  # its job finished after its study died: take the result
+            if got is not None and (got["status"] == "done" or not retry_failed):
+                states[slug] = {**old, **got}
+                _write_json(pj, states[slug])
+                if got["status"] == "done":
+                    res.skipped += 1
+                else:
+                    res.failed += 1
+                continue
         pdir.mkdir(parents=True, exist_ok=True)
         st = {"index": i, "params": pt, "status": "pending"}
         if old and old.get("status") in ("running", "interrupted"):
@@ -550,9 +690,15 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
         lk.acquire()
         with book.lock:
             locks[slug] = lk
-        st = {"index": i, "params": pt, "status": "running", "started": time.time(), "pid": os.getpid()}
+        st = {"index": i, "params": pt, "status": "running", "started": time.time(), "pid": os.getpid(),
+              "executor": study.executor}
         book.record(slug, st, pdir)
-        st = _run_point(study, i, pt, pdir, dict(st), on_spawn=lk.add)
+
+        def on_submit(jobid: str) -> None:
+            lk.add_job(jobid)
+            book.record(slug, {**st, "slurm_job": jobid}, pdir)
+
+        st = _run_point(study, i, pt, pdir, dict(st), on_spawn=lk.add, on_submit=on_submit)
         with book.lock:
             book.record(slug, st, pdir)
             lk.release()
@@ -577,7 +723,8 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
             raise Interrupted(signum)
 
         signal.signal(signal.SIGTERM, on_term)
-    pool = ThreadPoolExecutor(max_workers=study.jobs)
+    workers = study.jobs if study.executor == "local" or study.jobs_given else max(1, len(todo))
+    pool = ThreadPoolExecutor(max_workers=workers)
     try:
         futures = [pool.submit(job, *t) for t in todo]
         while not all(f.done() for f in futures):
@@ -593,7 +740,7 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
         with book.lock:
             for slug in slugs:
                 st = states[slug]
-                if st.get("status") == "running":
+                if st.get("status") == "running" and st.get("pid") == os.getpid():
                     pdir = pts_dir / slug
                     book.record(slug, {**st, "status": "interrupted", "error": why}, pdir)
                     lk = locks.pop(slug, None)
@@ -609,5 +756,20 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
     _plots(study, [(s, states[s]) for s in slugs])
     if progress and res.wall_time > 0 and res.point_time > 0:
         print(f"study: {len(todo)} points in {res.wall_time:.0f} s wall, {res.point_time:.0f} s summed "
-              f"(speed-up {res.speedup:.2f} with {study.jobs} jobs)", file=sys.stderr)
+              f"(speed-up {res.speedup:.2f} with {workers} jobs, executor {study.executor})", file=sys.stderr)
     return res
+
+
+def _job_main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m resusfoam.foam.study",
+                                 description="one point of a study, inside a Slurm job (see run_point_job)")
+    ap.add_argument("--job", required=True, metavar="POINT_DIR")
+    ap.add_argument("--np", type=int, default=1)
+    a = ap.parse_args(argv)
+    return run_point_job(a.job, a.np)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(_job_main())
