@@ -44,7 +44,7 @@ chown munge:munge /etc/munge/munge.key /run/munge /var/lib/munge /var/log/munge
 chmod 400 /etc/munge/munge.key
 if ! alive munged "$MUNGE_PID"; then
     su -s /bin/sh munge -c /usr/sbin/munged
-    echo munged >> "$STATE/started"
+    grep -qx munged "$STATE/started" 2>/dev/null || echo munged >> "$STATE/started"
     say "started munged"
 fi
 for _ in $(seq 50); do munge -n 2>/dev/null | unmunge >/dev/null 2>&1 && break; sleep 0.1; done
@@ -60,7 +60,7 @@ ClusterName=local
 SlurmctldHost=$HOST
 AuthType=auth/munge
 ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
+TaskPlugin=task/affinity
 MpiDefault=none
 SlurmUser=root
 StateSaveLocation=/var/spool/slurmctld
@@ -85,16 +85,28 @@ if [ ! -f /etc/slurm/slurm.conf ] || [ "$(cat /etc/slurm/slurm.conf)" != "$CONF"
 fi
 
 # 3. daemons
-if alive slurmctld /run/slurmctld.pid; then
-    [ "$changed" = 0 ] || scontrol reconfigure
-else
+# a changed slurm.conf (plugins) needs fresh daemons: stop the running ones by their pid files first
+stop_daemon() {  # stop_daemon NAME PIDFILE
+    local pid
+    pid=$(cat "$2")
+    kill "$pid"
+    for _ in $(seq 100); do [ -d "/proc/$pid" ] || return 0; sleep 0.1; done
+    kill -9 "$pid" 2>/dev/null || true
+}
+for d in slurmd slurmctld; do
+    if [ "$changed" = 1 ] && alive $d /run/$d.pid; then
+        say "slurm.conf changed: restarting $d"
+        stop_daemon $d /run/$d.pid
+    fi
+done
+if ! alive slurmctld /run/slurmctld.pid; then
     /usr/sbin/slurmctld
-    echo slurmctld >> "$STATE/started"
+    grep -qx slurmctld "$STATE/started" 2>/dev/null || echo slurmctld >> "$STATE/started"
     say "started slurmctld"
 fi
 if ! alive slurmd /run/slurmd.pid; then
     /usr/sbin/slurmd
-    echo slurmd >> "$STATE/started"
+    grep -qx slurmd "$STATE/started" 2>/dev/null || echo slurmd >> "$STATE/started"
     say "started slurmd"
 fi
 

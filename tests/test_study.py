@@ -96,3 +96,54 @@ def test_study_interrupted_and_resumed(tmp_path):
         u50c, u50k = float(row["u50_cfd"]), float(row["u50_kmc"])
         assert 0.05 < u50c < 1.0 and abs(u50c - u50k) / u50k < 0.1
     assert (out / "curves.png").is_file() and (out / "u50.png").is_file()
+
+
+def test_executor_and_slurm_keys(tmp_path):
+    s = tmp_path / "s.toml"
+    s.write_text(SPEC)
+    st = load_spec(s)
+    assert st.executor == "local" and st.jobs == 2
+    assert load_spec(s, executor="slurm").executor == "slurm"
+    with pytest.raises(InputError, match="--executor"):
+        load_spec(s, executor="pbs")
+    s.write_text('executor = "lsf"\n' + SPEC)
+    with pytest.raises(InputError, match="spec: executor"):
+        load_spec(s)
+    s.write_text(SPEC + '[slurm]\nqueue = "x"\n')
+    with pytest.raises(InputError, match="spec: slurm.queue"):
+        load_spec(s)
+    s.write_text(SPEC + '[slurm]\nsbatch_args = "--exclusive"\n')
+    with pytest.raises(InputError, match="slurm.sbatch_args"):
+        load_spec(s)
+    s.write_text('executor = "slurm"\n' + SPEC + '[slurm]\npartition = "debug"\ntime = "00:10:00"\n')
+    st = load_spec(s)
+    assert st.executor == "slurm" and st.slurm == {"partition": "debug", "time": "00:10:00"}
+
+
+def test_jobs_not_overwritten_by_the_grid(tmp_path):
+    """jobs = 2 with a 5-value grid: the grid's loop index once leaked into 'jobs'."""
+    s = tmp_path / "s.toml"
+    s.write_text(SPEC.replace("duration = [0.5, 1.5, 0.8]", "duration = [0.5, 1.5, 0.8, 1.0, 2.0]"))
+    assert load_spec(s).jobs == 2
+    s.write_text(SPEC.replace("jobs = 2\n", ""))
+    assert load_spec(s).jobs_given is False
+
+
+def test_slurm_job_script(tmp_path, monkeypatch):
+    """The job script sources the OpenFOAM environment, exports PYTHONPATH, and starts ranks with srun."""
+    from resusfoam.foam.slurm import job_script
+
+    monkeypatch.setenv("RESUSFOAM_ROOT", str(ROOT))
+    text = job_script(tmp_path / "p", 2, "pmix")
+    assert "ofenv.sh" in text and f"PYTHONPATH={ROOT / 'lib'}" in text
+    assert "RESUSFOAM_MPIRUN='srun --mpi=pmix --cpu-bind=cores'" in text
+    assert f"-m resusfoam.foam.study --job {tmp_path / 'p'} --np 2" in text and sys.executable in text
+
+
+def test_mpi_launcher(monkeypatch):
+    from resusfoam.foam.run import mpi_launcher
+
+    monkeypatch.delenv("RESUSFOAM_MPIRUN", raising=False)
+    assert mpi_launcher(3) == ["mpirun", "-np", "3"]
+    monkeypatch.setenv("RESUSFOAM_MPIRUN", "srun --mpi=pmix")
+    assert mpi_launcher(2) == ["srun", "--mpi=pmix", "-n", "2"]

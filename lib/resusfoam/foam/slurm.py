@@ -3,7 +3,7 @@
 One point = one batch job asking for ``--ntasks=np``. The job script sources the OpenFOAM environment
 (``$RESUSFOAM_ROOT/.cache/ofenv.sh`` when it exists), exports ``PYTHONPATH`` and ``RESUSFOAM_MPIRUN`` and runs
 ``python -m resusfoam.foam.study --job POINT_DIR --np N`` with the submitting study's Python. Inside the job the
-MPI ranks start through ``srun --mpi=pmix -n N`` (see docs/slurm.md: Debian's OpenMPI 4.1 has no PMI-1/PMI-2
+MPI ranks start through ``srun --mpi=pmix --cpu-bind=cores -n N`` (see docs/slurm.md: Debian's OpenMPI 4.1 has no PMI-1/PMI-2
 support, so plain ``srun`` and ``--mpi=pmi2`` fail in ``MPI_Init``; PMIx works). The job writes only
 ``POINT_DIR/result.json``; the study records the point's status from it.
 
@@ -27,9 +27,11 @@ __all__ = ["SLURM_KEYS", "check_slurm_options", "job_state", "job_alive", "cance
            "DEFAULT_MPI"]
 
 #: keys of the spec's ``[slurm]`` table
-SLURM_KEYS = ("partition", "time", "mpi", "sbatch_args")
+SLURM_KEYS = ("partition", "time", "mpi", "cpu_bind", "sbatch_args")
 #: the MPI launcher inside a job: ``srun --mpi=<mpi>``
 DEFAULT_MPI = "pmix"
+#: ``srun --cpu-bind``: one core per rank (unbound busy-polling ranks lose 10-100x on a loaded node, docs/slurm.md)
+DEFAULT_CPU_BIND = "cores"
 #: job states after which nothing of the job runs any more
 FINISHED = {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL", "OUT_OF_MEMORY", "BOOT_FAIL", "DEADLINE",
             "PREEMPTED", "SPECIAL_EXIT", "REVOKED", "GONE"}
@@ -103,7 +105,7 @@ def cancel_jobs(jobids: list[str], timeout: float = 60.0) -> bool:
     return False
 
 
-def job_script(pdir: Path, np: int, mpi: str) -> str:
+def job_script(pdir: Path, np: int, mpi: str, cpu_bind: str = DEFAULT_CPU_BIND) -> str:
     from .run import repo_root
 
     import resusfoam
@@ -119,7 +121,7 @@ def job_script(pdir: Path, np: int, mpi: str) -> str:
         f"if [ -f {q(str(ofenv))} ]; then source {q(str(ofenv))} >/dev/null 2>&1; fi",
         f"export RESUSFOAM_ROOT={q(str(root))}",
         f"export PYTHONPATH={q(str(lib))}${{PYTHONPATH:+:$PYTHONPATH}}",
-        f"export RESUSFOAM_MPIRUN={q('srun --mpi=' + mpi)}",
+        f"export RESUSFOAM_MPIRUN={q(f'srun --mpi={mpi} --cpu-bind={cpu_bind}')}",
         "export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
         'echo "resusfoam study point on $(hostname) job ${SLURM_JOB_ID} ntasks ${SLURM_NTASKS}"',
         f"exec {q(sys.executable)} -m resusfoam.foam.study --job {q(str(pdir))} --np {int(np)}",
@@ -131,7 +133,8 @@ def submit_point(pdir: Path, slug: str, np: int, opts: dict[str, Any]) -> str:
     """Write ``pdir/job.sh`` and submit it; returns the job id."""
     pdir = Path(pdir).resolve()  # the job starts elsewhere
     script = pdir / "job.sh"
-    script.write_text(job_script(pdir, np, str(opts.get("mpi", DEFAULT_MPI))))
+    script.write_text(job_script(pdir, np, str(opts.get("mpi", DEFAULT_MPI)),
+                                 str(opts.get("cpu_bind", DEFAULT_CPU_BIND))))
     script.chmod(0o755)
     cmd = [_need("sbatch"), "--parsable", f"--job-name=resusfoam-{slug}"[:100], f"--ntasks={int(np)}",
            "--cpus-per-task=1", f"--chdir={pdir}", f"--output={pdir / 'slurm-%j.out'}"]

@@ -11,6 +11,7 @@ Spec (TOML; YAML if PyYAML is installed), paths relative to the spec file::
     partition = "debug"              # sbatch --partition (default: the cluster's default)
     time = "01:00:00"                # sbatch --time
     mpi = "pmix"                     # MPI ranks start with srun --mpi=<mpi> -n np (default pmix)
+    cpu_bind = "cores"               # srun --cpu-bind (default cores)
     sbatch_args = ["--exclusive"]    # anything else for sbatch
     [ramp]                           # defaults of the ramp parameters below
     start = 1.5                      # inlet speed at t = 0 [m/s]
