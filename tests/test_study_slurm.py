@@ -172,3 +172,45 @@ def test_slurm_point_with_two_ranks(slurm, local_study, tmp_path):
     for k in ("u10_cfd", "u50_cfd", "u90_cfd", "u50_kmc"):  # same physics on 2 ranks (parcel order differs)
         assert float(par[k]) == pytest.approx(float(serial[k]), rel=0.02), k
     _note(f"study 1 point x 2 ranks (srun --mpi=pmix) under slurm: {wall:.1f} s wall")
+
+
+def test_study_killed_hard_takes_the_result_of_a_finished_job(slurm, tmp_path):
+    """kill -9 of the study while its job runs: the job finishes alone; the resumed study takes its result.json
+    (nothing rerun)."""
+    spec = tmp_path / "study.toml"
+    spec.write_text(SPEC.replace("duration = [0.5, 0.8]", "duration = [0.5]"))
+    out = tmp_path / "out"
+    proc = subprocess.Popen(RESUSFOAM + ["study", str(spec), "--executor", "slurm", "--quiet"], env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 120:
+        st = _states(out) if (out / "points").is_dir() else {}
+        if any(s.get("slurm_job") for s in st.values()):
+            break
+        assert proc.poll() is None, proc.stdout.read()
+        time.sleep(0.2)
+    else:
+        pytest.fail("no job submitted")
+    proc.kill()
+    proc.wait()
+    (st,) = _states(out).values()
+    job = st["slurm_job"]
+    assert st["status"] == "running"
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 300:  # the job goes on without its study
+        r = subprocess.run(["scontrol", "show", "job", "-o", job], capture_output=True, text=True)
+        if r.returncode != 0 or "JobState=COMPLETED" in r.stdout or "JobState=FAILED" in r.stdout:
+            break
+        time.sleep(1)
+    pdir = next((out / "points").iterdir())
+    log = pdir / "case" / "log.pimpleKinematicParcelFoam"
+    kept = log.stat().st_mtime_ns
+    r = subprocess.run(RESUSFOAM + ["study", str(spec), "--executor", "slurm"], env=ENV, capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "1 already done" in r.stdout and "cancelling" not in r.stderr
+    (st,) = _states(out).values()
+    assert st["status"] == "done" and st["slurm_job"] == job and log.stat().st_mtime_ns == kept
+    assert not (pdir / "lock.json").exists()
+    (row,) = _rows(out)
+    assert row["status"] == "done" and float(row["u50_cfd"]) > 0
