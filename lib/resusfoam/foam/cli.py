@@ -96,11 +96,11 @@ def _compare(args: argparse.Namespace) -> int:
 
 
 def _study(args: argparse.Namespace) -> int:
-    from ..study import run_study
+    from .study import run_study
 
     check_output("--out", args.out, directory=True)
     res = run_study(args.spec, jobs=args.jobs, retry_failed=args.retry_failed, progress=not args.quiet,
-                    out=args.out)
+                    out=args.out, executor=args.executor)
     print(f"study {res.directory}: {res.done} done, {res.failed} failed, {res.skipped} already done; "
           f"results {res.csv}")
     return 0 if res.failed == 0 else 1
@@ -220,7 +220,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "study", formatter_class=fmt,
         help="scripted ramp study from a TOML (or YAML) spec: cloned cases, parallel runs, resumable",
         description="Run every point of the spec's grid/list as a clone of the base case (see "
-        "resusfoam.study and cases/study-example/study.toml for the keys). Points run in parallel up to "
+        "resusfoam.foam.study and cases/study-example/study.toml for the keys). Points run in parallel up to "
         "--jobs; finished points are never redone; an interrupted study resumes where it stopped; a failed "
         "point is recorded (status, error) and the others go on. Results: <study dir>/results.csv "
         "(u* at 10/50/90 %% removal, CFD and 0D KMC, per point) and summary plots.")
@@ -229,6 +229,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="points run at once (default: the spec's 'jobs', else cores // ranks per point)")
     p.add_argument("--out", default=None, help="study directory (default: the spec's 'directory')")
     p.add_argument("--retry-failed", action="store_true", help="run points recorded as failed again")
+    p.add_argument("--executor", choices=("local", "slurm"), default=None,
+                   help="where the points run: here, or one Slurm batch job per point with its MPI ranks "
+                   "through srun (default: the spec's 'executor', else local; see docs/slurm.md)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_study)
 
