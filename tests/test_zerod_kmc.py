@@ -339,3 +339,19 @@ def test_exact_sampler_inverts_the_analytic_hazard_across_adhesion() -> None:
     det = sample_exact(model, drive, q, _FixedBudgets(e))  # type: ignore[arg-type]
     assert np.all(np.isfinite(det.time))
     np.testing.assert_allclose(drive.u_tau_at(det.time), invert(e, q), rtol=5e-4)
+
+
+def test_burst_coefficient_sets_the_burst_frequency():
+    """frequency_model burst: k = c u*^2/nu with c = burst_coefficient (default Reeks & Hall's 0.00658)."""
+    from resusfoam import physics
+    from resusfoam.materials import get_material
+    from resusfoam.zerod.kmc import KmcParams, RateModel
+
+    mat = get_material("glass72")
+    u = np.array([0.1, 0.3, 1.0])
+    default = RateModel(mat, physics.AIR, KmcParams(frequency_model="burst"))
+    np.testing.assert_allclose(default.frequency(u), 0.00658 * u ** 2 / physics.AIR.kinematic_viscosity, rtol=1e-14)
+    double = RateModel(mat, physics.AIR, KmcParams(frequency_model="burst", burst_coefficient=0.01316))
+    np.testing.assert_allclose(double.frequency(u), 2 * default.frequency(u), rtol=1e-14)
+    with pytest.raises(ValueError, match="burst-coefficient"):
+        KmcParams(frequency_model="burst", burst_coefficient=0.0)

@@ -127,7 +127,10 @@ def _add_kmc_model(p: argparse.ArgumentParser, lift_default: str = "none") -> No
     g.add_argument("--frequency", type=float, default=DEFAULT_FREQUENCY, metavar="HZ",
                    help="constant frequency factor k of eq. 6 [Hz] (default: %(default)s; the review gives no value)")
     g.add_argument("--frequency-model", choices=("constant", "burst"), default="constant",
-                   help="constant: k = --frequency; burst: k = 0.00658*u*^2/nu, Reeks & Hall (default: %(default)s)")
+                   help="constant: k = --frequency; burst: k = c*u*^2/nu, c = --burst-coefficient (default: %(default)s)")
+    g.add_argument("--burst-coefficient", type=float, default=physics.BURST_FREQUENCY_COEFFICIENT, metavar="C",
+                   help="c of --frequency-model burst [-]: 0.00658 is Reeks & Hall's; `resusfoam wallstats` measures "
+                        "it from an LES (strong-sweep rate in wall units) (default: %(default)s)")
     g.add_argument("--mechanism", choices=physics.MECHANISMS, default="rolling",
                    help="rolling (eq. 6), sliding (eq. 4), pulloff (eq. 5), or all (rates add; each release records "
                         "its mechanism) (default: %(default)s)")
@@ -226,6 +229,7 @@ def _kmc_params(args: argparse.Namespace) -> KmcParams:
         aero_noise=args.aero_noise,
         frequency=args.frequency,
         frequency_model=args.frequency_model,
+        burst_coefficient=args.burst_coefficient,
         mechanism=args.mechanism,
         lift=args.lift,
         friction_coefficient=args.friction_coefficient,
@@ -381,7 +385,7 @@ def _title(material: Material, mechanism: str) -> str:
 
 
 def _kmc_note(p: KmcParams) -> str:
-    k = "k = 0.00658 u*^2/nu" if p.frequency_model == "burst" else f"k = {p.frequency:g} Hz"
+    k = f"k = {p.burst_coefficient:g} u*^2/nu" if p.frequency_model == "burst" else f"k = {p.frequency:g} Hz"
     return f"{k}, sigma_lnFa {p.adhesion_spread:g}, aero cv {p.aero_cv:g} ({p.aero_noise}), lift {p.lift}"
 
 

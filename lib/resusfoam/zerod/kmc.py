@@ -106,7 +106,9 @@ class KmcParams:
     aero_correlation_time  tau [s] of the lognormal noise, >= 0, inf allowed (--aero-correlation-time; required
                       with lognormal; 0 = annealed limit, inf = quenched limit)
     frequency         constant frequency factor k [Hz] (--frequency, default 95)
-    frequency_model   'constant' (k = frequency) or 'burst' (k = 0.00658·u*²/nu) (--frequency-model)
+    frequency_model   'constant' (k = frequency) or 'burst' (k = burst_coefficient·u*²/nu) (--frequency-model)
+    burst_coefficient c of the burst frequency k = c·u*²/nu [-] (--burst-coefficient, default 0.00658, Reeks & Hall;
+                      `resusfoam wallstats` measures it from an LES as the strong-sweep rate in wall units)
     mechanism         'rolling' | 'sliding' | 'pulloff' | 'all' (--mechanism, default rolling)
     lift              'none' | 'leighton-acrivos' | 'hall' (--lift, default none)
     friction_coefficient  static friction mu_s of the sliding rate [-] (--friction-coefficient, 0.5)
@@ -117,6 +119,7 @@ class KmcParams:
     aero_noise: str = "quenched"
     frequency: float = DEFAULT_FREQUENCY
     frequency_model: str = "constant"
+    burst_coefficient: float = physics.BURST_FREQUENCY_COEFFICIENT
     mechanism: str = "rolling"
     lift: str = "none"
     friction_coefficient: float = physics.DEFAULT_FRICTION_COEFFICIENT
@@ -130,6 +133,7 @@ class KmcParams:
         require_positive("--friction-coefficient", self.friction_coefficient)
         _choice("--aero-noise", self.aero_noise, AERO_NOISE)
         _choice("--frequency-model", self.frequency_model, FREQUENCY_MODELS)
+        require_positive("--burst-coefficient", self.burst_coefficient)
         _choice("--mechanism", self.mechanism, physics.MECHANISMS)
         _choice("--lift", self.lift, physics.LIFT_MODELS)
 
@@ -260,7 +264,7 @@ class RateModel:
     def frequency(self, u: NDArray[np.float64] | float) -> NDArray[np.float64] | float:
         """k(u*) [Hz]."""
         if self.params.frequency_model == "burst":
-            return physics.BURST_FREQUENCY_COEFFICIENT * np.square(u) / self.fluid.kinematic_viscosity
+            return self.params.burst_coefficient * np.square(u) / self.fluid.kinematic_viscosity
         return self.params.frequency + 0.0 * np.asarray(u, dtype=np.float64)
 
     def driving(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -357,7 +361,7 @@ class RateModel:
     def scalar_rates(self, u: float, q: float) -> list[float]:
         """Exact rates of each mechanism [1/s] for one particle (fast scalar path of the bkl sampler)."""
         k = self.params.frequency if self.params.frequency_model == "constant" else (
-            physics.BURST_FREQUENCY_COEFFICIENT * u * u / self.fluid.kinematic_viscosity
+            self.params.burst_coefficient * u * u / self.fluid.kinematic_viscosity
         )
         lift_u = u ** self.lift_exponent if self.lift_exponent > 0.0 else 0.0
         out: list[float] = []
