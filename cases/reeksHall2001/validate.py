@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 import os
 import shutil
 import subprocess
@@ -25,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from resusfoam.calibrate.record import read_fit, wall_resuspension_entries
-from resusfoam.curves import u_at_fraction
+from resusfoam.curves import dean_bulk_velocity, u_at_fraction
 
 HERE = Path(__file__).resolve().parent
 ROOT = Path(os.environ.get("RESUSFOAM_ROOT") or HERE.parents[1])
@@ -41,9 +40,8 @@ def read_points(path: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def bulk_for_u_tau(u_tau: float, kinematic_viscosity: float, height: float = 2 * HALF_HEIGHT) -> float:
-    """Bulk velocity [m/s] of Dean's (1978) channel correlation Cf = 0.073 Re^-1/4 (Re = Ub H/nu) for u* [m/s]:
-    u* = Ub sqrt(Cf/2)  =>  Ub = (u* / sqrt(0.0365) (H/nu)^(1/8))^(8/7)."""
-    return (u_tau / math.sqrt(0.0365) * (height / kinematic_viscosity) ** 0.125) ** (8.0 / 7.0)
+    """Bulk velocity [m/s] of the channel for u* [m/s] by Dean's correlation (:func:`dean_bulk_velocity`)."""
+    return dean_bulk_velocity(u_tau, height, kinematic_viscosity)
 
 
 def cmd_report(args: argparse.Namespace) -> int:
