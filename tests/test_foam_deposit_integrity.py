@@ -203,3 +203,18 @@ def test_face_history_written(meshed, tmp_path):
     series = np.loadtxt(out / "lowerWall.dat")
     # uniform Couette shear: the area mean of the series equals each face's u*
     np.testing.assert_allclose(hist[:, 1], series[:, 1], rtol=1e-6)
+
+
+def test_face_history_parallel_equals_serial(tmp_path):
+    """The per-face u*(t) history is gathered to the master in a decomposition-independent order."""
+    ensure_built()
+    out = {}
+    for name, opts in (("s", ""), ("p", "--np 2")):
+        case = _couette(tmp_path / name)
+        foam(f"foamDictionary {CLOUD} -entry {RES}/faceHistoryInterval -add 0.05", case)
+        foam(f"./Allrun --quick --end 0.5 {opts}", case)
+        d = case / "postProcessing/lagrangian/kinematicCloud/resuspension/0"
+        out[name] = (np.loadtxt(d / "lowerWall_faces.dat"), np.loadtxt(d / "lowerWall_uTau.dat"))
+    np.testing.assert_array_equal(out["s"][0], out["p"][0])
+    assert out["s"][1].shape == out["p"][1].shape == (10, 3)
+    np.testing.assert_allclose(out["s"][1], out["p"][1], rtol=1e-8)

@@ -1098,7 +1098,9 @@ void Foam::WallResuspension<CloudType>::writeFaceHistory()
     const Time& time = mesh.time();
     const scalar t = time.value();
     if (t < lastHistoryTime_ + faceHistoryInterval_*(1 - 1e-9)) return;
-    const bool first = historyFiles_.empty();
+    // (every processor takes part in the gathers: 'first' must not depend on
+    // the master-only files)
+    const bool first = lastHistoryTime_ < -0.5*GREAT;
     lastHistoryTime_ = t;
 
     const label myProc = Pstream::myProcNo();
