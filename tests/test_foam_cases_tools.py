@@ -9,7 +9,7 @@ import pytest
 
 from resusfoam.cli import main
 from resusfoam.errors import InputError
-from resusfoam.foam import dictedit as de
+from resusfoam.foam import dicts
 from resusfoam.foam.case import check_library, kmc_params, material, models
 from resusfoam.foam.ramp import apply_ramp, read_ramp
 
@@ -45,32 +45,40 @@ def test_ramp_edits_only_the_ramp_entries(tmp_path):
     assert "// [s] = hold + ramp duration" in new_cd  # trailing comment of the edited line kept
     assert r == read_ramp(case, "inlet")
     assert r.speed_at(0.1) == 0.5 and abs(r.speed_at(1.75) - 3.75) < 1e-12
+    apply_ramp(case, 0.5, 7.0, 3.0, patch="inlet", hold=0.25, writes=3)
+    assert u.read_text() == new_u and cd.read_text() == new_cd  # idempotent
 
 
 def test_ramp_replaces_a_fixed_value_entry_and_keeps_direction(tmp_path):
     case = _copy("channelRANS", tmp_path / "c")
     u = case / "0" / "U"
-    text = de.set_block(u.read_text(), "boundaryField/inlet", "type fixedValue;\nvalue uniform (0 0 -3);")
-    u.write_text(text)
+    dicts.set_entries(u, [("boundaryField/inlet", {"type": "fixedValue", "value": dicts.Raw("uniform (0 0 -3)")})])
+    text = u.read_text()
     apply_ramp(case, 1.0, 2.0, 4.0)
-    assert "uniformValue    table ((0 (0 0 -1)) (4 (0 0 -2)));" in u.read_text()
+    assert read_ramp(case) is not None and read_ramp(case).direction == (0.0, 0.0, -1.0)
+    assert "table ((0 (0 0 -1)) (4 (0 0 -2)))" in u.read_text()
     after = u.read_text()
     assert after[after.index("outlet"):] == text[text.index("outlet"):]  # only the inlet entry changed
 
 
-def test_dictedit_roundtrip_and_insert():
-    text = ("FoamFile { version 2.0; }\n// c1\na 1; // c2\nd { \"(x|y)\" { b (1 2 3); } e $a; }\n"
-            "/* block\n comment { ; */\nf [0 1 -1 0 0 0 0] 2;\n")
-    assert de.get_value(text, "a") == "1"
-    assert de.get_value(text, "d/(x|y)/b") == "(1 2 3)"
-    assert de.get_value(text, "f") == "[0 1 -1 0 0 0 0] 2"
-    t2 = de.set_value(text, "a", "5")
-    assert t2 == text.replace("a 1;", "a 5;")
-    t3 = de.set_value(text, "d/new", "7")
-    assert de.get_value(t3, "d/new") == "7" and "// c1" in t3 and "comment { ;" in t3
-    assert de.list_entries(text) == ["FoamFile", "a", "d", "f"]
-    with pytest.raises(InputError, match="not a dictionary"):
-        de.get_value(text, "a/b")
+def test_foamlib_edits_keep_the_rest_of_the_file(tmp_path):
+    """dicts (foamlib) changes only the entry it sets; comments, #include, $macros and regex keys survive."""
+    p = tmp_path / "d"
+    text = ("FoamFile { version 2.0; format ascii; class dictionary; object d; }\n// c1\na 1; // c2\n"
+            "d { \"(x|y)\" { b (1 2 3); } e $a; }\n/* block\n comment { ; */\nf [0 1 -1 0 0 0 0] 2;\n"
+            "releaseMode remove;\n")
+    p.write_text(text)
+    assert dicts.get(p, "a") == 1 and dicts.get(p, "releaseMode") == "remove"
+    assert dicts.keys(p) == ["a", "d", "f", "releaseMode"]
+    assert dicts.to_float(dicts.get(p, "f"), "f") == 2
+    dicts.set_entries(p, [("a", 5)])
+    assert p.read_text() == text.replace("a 1;", "a 5;")
+    dicts.set_entries(p, [("d/new", dicts.Raw("(1 2)")), ("g/h/i", "word")])
+    t = p.read_text()
+    assert dicts.get(p, "d/new") == [1, 2] and dicts.get(p, "g/h/i") == "word"
+    assert "// c1" in t and "comment { ;" in t and "$a" in t and '"(x|y)"' in t
+    with pytest.raises(InputError, match="cannot read"):
+        dicts.parse("(1 2", "x")
 
 
 def test_ramp_errors_name_the_entry(tmp_path, capsys):

@@ -1,4 +1,4 @@
-"""What a ResusFoam case is, read from its dictionaries (read-only; edits go through :mod:`.dictedit`).
+"""What a ResusFoam case is, read from its dictionaries with foamlib (read-only; edits go through :mod:`.dicts`).
 
 A case *uses the library* when ``system/controlDict`` loads ``libresusFoam.so`` and
 ``constant/<cloud>Properties`` has a ``cloudFunctions`` entry of ``type wallResuspension``. From those entries
@@ -11,9 +11,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from ..errors import InputError
-from . import dictedit as de
+from . import dicts
+from . import schema
 
 CLOUD_NAME = "kinematicCloud"
 LIBRARY = "libresusFoam.so"
@@ -21,15 +23,15 @@ LIBRARY = "libresusFoam.so"
 
 @dataclass
 class ResuspensionModel:
-    """One ``wallResuspension`` entry of a case (SI units)."""
+    """One ``wallResuspension`` entry of a case (values as foamlib reads them; SI units)."""
 
     name: str
     patches: list[str]
-    coeffs: dict[str, str]
-    monolayer: dict[str, str] = field(default_factory=dict)
+    coeffs: dict[str, Any]
+    monolayer: dict[str, Any] = field(default_factory=dict)
 
     def scalar(self, key: str) -> float:
-        return de.parse_scalar(self.coeffs.get(key), f"cloudFunctions/{self.name}/{key}")
+        return dicts.to_float(self.coeffs.get(key), f"cloudFunctions/{self.name}/{key}")
 
     def word(self, key: str, default: str | None = None) -> str:
         v = self.coeffs.get(key)
@@ -37,18 +39,26 @@ class ResuspensionModel:
             if default is None:
                 raise InputError(f"cloudFunctions/{self.name}/{key}", "entry missing")
             return default
-        return v.strip().strip('"')
+        return str(v).strip().strip('"')
 
     @property
     def diameter(self) -> float:
         if "diameter" not in self.monolayer:
             raise InputError(f"cloudFunctions/{self.name}/monolayer/diameter",
                              "entry missing (compare needs the monolayer's particle size)")
-        return de.parse_scalar(self.monolayer["diameter"], f"cloudFunctions/{self.name}/monolayer/diameter")
+        return dicts.to_float(self.monolayer["diameter"], f"cloudFunctions/{self.name}/monolayer/diameter")
 
     @property
     def deposit_patch(self) -> str:
-        return self.monolayer.get("patch", self.patches[0] if self.patches else "").strip()
+        return str(self.monolayer.get("patch", self.patches[0] if self.patches else "")).strip()
+
+    @property
+    def box(self) -> tuple[list[float], list[float]] | None:
+        b = self.monolayer.get("box")
+        if b is None:
+            return None
+        v = [[float(x) for x in c] for c in b]
+        return (v[0], v[1]) if len(v) == 2 and all(len(c) == 3 for c in v) else None
 
 
 def check_case(case: str | Path) -> Path:
@@ -70,8 +80,7 @@ def cloud_properties_path(case: Path, cloud: str = CLOUD_NAME) -> Path:
 def check_library(case: str | Path, cloud: str = CLOUD_NAME) -> Path:
     """Check the case loads libresusFoam and has a wallResuspension model; InputError naming what is missing."""
     p = check_case(case)
-    cd = de.read_text(p / "system" / "controlDict", "system/controlDict")
-    libs = de.parse_words(de.get_value(cd, "libs", where="system/controlDict"))
+    libs = dicts.to_words(dicts.get(p / "system" / "controlDict", "libs", where="system/controlDict"))
     if LIBRARY not in libs:
         raise InputError("CASE", f"{p}: libresusFoam is not configured: add  libs (\"{LIBRARY}\");  to "
                                  "system/controlDict (see docs/cases.md)")
@@ -90,90 +99,143 @@ def models(case: str | Path, cloud: str = CLOUD_NAME) -> list[ResuspensionModel]
     cp = cloud_properties_path(case, cloud)
     if not cp.is_file():
         return []
-    where = f"constant/{cloud}Properties"
-    text = de.read_text(cp, where)
+    funcs = dicts.get(cp, "cloudFunctions", where=f"constant/{cloud}Properties") or {}
     out = []
-    for name in de.list_entries(text, "cloudFunctions", where=where):
-        base = f"cloudFunctions/{name}"
-        typ = de.get_value(text, f"{base}/type", where=where)
-        if typ is None or typ.strip() != "wallResuspension":
+    for name, d in funcs.items() if isinstance(funcs, dict) else []:
+        if not isinstance(d, dict) or str(d.get("type", "")).strip() != "wallResuspension":
             continue
-        coeffs = {k: de.get_value(text, f"{base}/{k}", where=where) or ""
-                  for k in de.list_entries(text, base, where=where) if k != "monolayer"}
-        mono = {k: de.get_value(text, f"{base}/monolayer/{k}", where=where) or ""
-                for k in de.list_entries(text, f"{base}/monolayer", where=where)}
-        out.append(ResuspensionModel(name, de.parse_words(coeffs.get("patches")), coeffs, mono))
+        coeffs = {k: v for k, v in d.items() if k != "monolayer"}
+        mono = dict(d.get("monolayer") or {})
+        out.append(ResuspensionModel(name, dicts.to_words(coeffs.get("patches")), coeffs, mono))
     return out
 
 
+def route(case: str | Path) -> str:
+    """How the cloud is evolved: ``function-object`` (a stock solver with the icoUncoupledKinematicCloud function
+    object; carrier density ``rho``), else ``solver`` (the application owns the cloud; ``rhoInf``, or
+    ``rho.<phase>`` for DPMFoam)."""
+    funcs = dicts.get(Path(case) / "system" / "controlDict", "functions") or {}
+    if isinstance(funcs, dict):
+        for d in funcs.values():
+            if isinstance(d, dict) and str(d.get("type", "")) == "icoUncoupledKinematicCloud":
+                return "function-object"
+    return "solver"
+
+
+def carrier_density(case: str | Path) -> float:
+    """The carrier density the case's route reads: ``rho`` (function object), ``rhoInf`` (parcel solvers),
+    ``rho.<continuousPhase>`` (DPMFoam); the others as fall-backs, in that order."""
+    case = Path(case)
+    tp = case / "constant" / "transportProperties"
+    where = "constant/transportProperties"
+    order = ["rho", "rhoInf"] if route(case) == "function-object" else ["rhoInf", "rho"]
+    phase = dicts.get(tp, "continuousPhase", where=where)
+    if phase:
+        order.insert(0, f"rho.{phase}")
+    for k in order:
+        v = dicts.get(tp, k, where=where)
+        if v is not None:
+            return dicts.to_float(v, f"transportProperties/{k}")
+    raise InputError("CASE", f"{case}: constant/transportProperties has none of {', '.join(order)} (the carrier "
+                     "density: `resusfoam attach` adds the one the route needs)")
+
+
 def fluid(case: str | Path):
-    """Carrier fluid of the case: rhoInf and nu of constant/transportProperties, |g| of constant/g."""
+    """Carrier fluid of the case: density (see :func:`carrier_density`), nu of constant/transportProperties,
+    |g| of constant/g."""
     from ..physics import Fluid
 
     case = Path(case)
     tp = case / "constant" / "transportProperties"
     if not tp.is_file():
         raise InputError("CASE", f"{case}: no constant/transportProperties")
-    t = de.read_text(tp, "constant/transportProperties")
-    nu = de.parse_scalar(de.get_value(t, "nu"), "transportProperties/nu")
-    rho = de.parse_scalar(de.get_value(t, "rhoInf"), "transportProperties/rhoInf")
+    nu = dicts.to_float(dicts.get(tp, "nu", where="constant/transportProperties"), "transportProperties/nu")
+    rho = carrier_density(case)
     g = 9.81
     gp = case / "constant" / "g"
     if gp.is_file():
-        raw = de.get_value(de.read_text(gp, "constant/g"), "value")
-        if raw:
-            g = math.sqrt(sum(float(x) ** 2 for x in de.parse_words(raw)))
+        raw = dicts.get(gp, "value", where="constant/g")
+        if raw is not None:
+            raw = getattr(raw, "value", raw)
+            g = math.sqrt(sum(float(x) ** 2 for x in raw))
     return Fluid(density=rho, kinematic_viscosity=nu, gravity=g)
 
 
 def particle_density(case: str | Path, cloud: str = CLOUD_NAME) -> float:
-    t = de.read_text(cloud_properties_path(Path(case), cloud), f"constant/{cloud}Properties")
-    return de.parse_scalar(de.get_value(t, "constantProperties/rho0"), "constantProperties/rho0")
+    v = dicts.get(cloud_properties_path(Path(case), cloud), "constantProperties/rho0", where=f"constant/{cloud}Properties")
+    return dicts.to_float(v, "constantProperties/rho0")
+
+
+def _api_error(model: ResuspensionModel, exc: InputError) -> InputError:
+    """An API-named error (``--roughness-factor``) renamed to the case entry it came from."""
+    extra = {"radius": "monolayer/diameter", "density": "constantProperties/rho0"}
+    name = exc.parameter.lstrip("-").replace("-", "_")
+    key = extra.get(name) or schema.option_to_keyword(exc.parameter)
+    if key is None:
+        return exc
+    where = key if key.startswith("constantProperties") else f"cloudFunctions/{model.name}/{key}"
+    return InputError(where, str(exc).split(": ", 1)[-1])
 
 
 def material(case: str | Path, model: ResuspensionModel, cloud: str = CLOUD_NAME):
     """The 0D Material equivalent to a wallResuspension entry (radius from the monolayer diameter)."""
     from ..materials import Material
 
-    return Material(
-        name=model.name,
-        radius=0.5 * model.diameter,
-        density=particle_density(case, cloud),
-        contact_radius=model.scalar("contactRadius"),
-        jkr_force=model.scalar("jkrForce"),
-        roughness_factor=model.scalar("roughnessFactor"),
-    )
+    try:
+        return Material(
+            name=model.name,
+            radius=0.5 * model.diameter,
+            density=particle_density(case, cloud),
+            contact_radius=model.scalar("contactRadius"),
+            jkr_force=model.scalar("jkrForce"),
+            roughness_factor=model.scalar("roughnessFactor"),
+        )
+    except InputError as exc:
+        raise _api_error(model, exc) from None
 
 
 def kmc_params(model: ResuspensionModel):
-    """The 0D KMC options equivalent to a wallResuspension entry."""
+    """The 0D KMC options equivalent to a wallResuspension entry (absent keywords: the schema's defaults)."""
     from ..zerod.kmc import KmcParams
 
-    noise = model.word("aeroNoise", "none")
-    return KmcParams(
-        adhesion_spread=model.scalar("adhesionSpread"),
-        aero_cv=model.scalar("aeroCv") if "aeroCv" in model.coeffs else 0.0,
-        aero_noise=noise,
-        frequency=model.scalar("frequency") if "frequency" in model.coeffs else 100.0,
-        frequency_model=model.word("frequencyModel", "constant"),
-        mechanism=model.word("mechanism", "rolling"),
-        lift=model.word("lift", "none"),
-        friction_coefficient=model.scalar("frictionCoefficient") if "frictionCoefficient" in model.coeffs else 0.5,
-    )
+    kw = {}
+    for k in schema.KEYS:
+        if k.owner != "kmc":
+            continue
+        if k.keyword in model.coeffs:
+            kw[k.field] = model.scalar(k.keyword) if k.kind == "scalar" else model.word(k.keyword)
+        else:
+            kw[k.field] = k.default
+    if kw.get("aero_noise") == "none" and "aeroCv" not in model.coeffs:
+        kw["aero_cv"] = 0.0
+    try:
+        return KmcParams(**kw)
+    except InputError as exc:
+        raise _api_error(model, exc) from None
 
 
-def control_value(case: str | Path, key: str) -> str | None:
-    return de.get_value(de.read_text(Path(case) / "system" / "controlDict", "system/controlDict"), key,
-                        where="system/controlDict")
+def control_value(case: str | Path, key: str) -> Any:
+    return dicts.get(Path(case) / "system" / "controlDict", key, where="system/controlDict")
 
 
-def time_dirs(case: str | Path) -> list[tuple[float, Path]]:
-    """Numeric time directories of the (undecomposed) case, sorted."""
-    out = []
-    for d in Path(case).iterdir():
-        if d.is_dir():
-            try:
-                out.append((float(d.name), d))
-            except ValueError:
-                pass
-    return sorted(out)
+def velocity_file(case: Path) -> Path | None:
+    """``0/U``, else ``0/U.<continuousPhase>`` (DPMFoam), else None."""
+    u = Path(case) / "0" / "U"
+    if u.is_file():
+        return u
+    tp = Path(case) / "constant" / "transportProperties"
+    phase = dicts.get(tp, "continuousPhase") if tp.is_file() else None
+    if phase and (Path(case) / "0" / f"U.{phase}").is_file():
+        return Path(case) / "0" / f"U.{phase}"
+    return None
+
+
+def time_dirs(case: str | Path, parallel: bool = False) -> list[tuple[float, Path]]:
+    """Numeric time directories of the case (of processor0 with ``parallel``), sorted (PyFoam's
+    SolutionDirectory)."""
+    from PyFoam.RunDictionary.SolutionDirectory import SolutionDirectory
+
+    case = Path(case)
+    sd = SolutionDirectory(str(case), archive=None, paraviewLink=False, parallel=parallel)
+    base = case / "processor0" if parallel else case
+    return sorted((float(t), base / t) for t in sd.getTimes())

@@ -42,7 +42,7 @@ def _ramp(args: argparse.Namespace) -> int:
 
 
 def _set(args: argparse.Namespace) -> int:
-    from .dictedit import edit_file
+    from .dicts import edit_file
 
     case = _case(args)
     for item in args.assignments:
@@ -55,9 +55,32 @@ def _set(args: argparse.Namespace) -> int:
             raise InputError("ASSIGNMENT", f"{item!r}: empty FILE or ENTRY (expected FILE:ENTRY=VALUE, e.g. "
                              "system/controlDict:endTime=5)")
         value = foam_value(f"{file}:{entry}", value)
+        _check_model_keyword(case, file, entry, item)
         edit_file(case / file, [("value", entry, value)], where=file)
         print(f"{case / file}: {entry} {value}")
     return 0
+
+
+def _check_model_keyword(case: Path, file: str, entry: str, item: str) -> None:
+    """An entry under a wallResuspension model must be a keyword of the schema (the library refuses others)."""
+    import difflib
+
+    from . import schema
+    from .case import models
+
+    parts = [p for p in entry.split("/") if p]
+    if not file.strip("/").startswith("constant/") or not file.endswith("CloudProperties") or len(parts) < 3 \
+            or parts[0] != "cloudFunctions":
+        return
+    cloud = Path(file).name[: -len("Properties")]
+    if parts[1] not in {m.name for m in models(case, cloud)}:
+        return
+    key = "/".join(parts[2:])
+    valid = [k.path for k in schema.KEYS] + ["type"]
+    if key not in valid:
+        near = difflib.get_close_matches(key, valid, n=1)
+        raise InputError("ASSIGNMENT", f"{item!r}: {key!r} is not a wallResuspension keyword"
+                         + (f" (did you mean {near[0]!r}?)" if near else f" (valid: {', '.join(valid)})"))
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -107,7 +130,7 @@ def _study(args: argparse.Namespace) -> int:
 
 
 def _render(args: argparse.Namespace) -> int:
-    from ..render import render_deposit
+    from .render import render_deposit
 
     plot_output("--out", args.out)
     path = render_deposit(args.case, times=args.time, field=args.field, out=args.out, patch=args.patch)

@@ -125,7 +125,10 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
     if rnr:
         from ..zerod.rnr import RnrParams, run_rnr
 
-        rp = RnrParams(adhesion_spread=params.adhesion_spread, aero_cv=params.aero_cv if params.aero_cv > 0 else 0.2,
+        from .schema import default
+
+        rp = RnrParams(adhesion_spread=params.adhesion_spread,
+                       aero_cv=params.aero_cv if params.aero_cv > 0 else default("aeroCv"),
                        lift=params.lift)
         fr = run_rnr(drive, mat, rp, fluid=fluid, output_times=t).fraction_remaining
     else:

@@ -7,7 +7,8 @@ The inlet patch of ``0/U`` becomes (or stays) ``uniformFixedValue`` with a time 
 (``hold`` = 0 drops the middle point). ``system/controlDict`` gets ``endTime hold+T`` and
 ``writeInterval T/writes``. The hold is a spin-up of the carrier flow: ``resusfoam run`` runs the flow alone
 (``pimpleFoam``) until ``hold`` before the particles are laid, so the monolayer first sees a developed flow.
-Only those values change; the rest of each file, comments included, is kept (see :mod:`.dictedit`).
+Only those values change; the rest of each file, comments included, is kept (foamlib, see :mod:`.dicts`).
+The velocity field is ``0/U``, or ``0/U.<continuousPhase>`` for DPMFoam-style cases (``U.air``).
 """
 from __future__ import annotations
 
@@ -15,8 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from . import dictedit as de
-from .case import check_case
+from . import dicts
+from .case import check_case, velocity_file
 
 
 @dataclass(frozen=True)
@@ -78,17 +79,19 @@ def _fmt(x: float) -> str:
 
 
 def read_ramp(case: str | Path, patch: str = "inlet") -> Ramp | None:
-    """The ramp currently in ``0/U`` (None if the patch has no 2- or 3-point linear table)."""
-    u = Path(case) / "0" / "U"
-    if not u.is_file():
+    """The ramp currently in the velocity field (None if the patch has no 2- or 3-point linear table)."""
+    u = velocity_file(Path(case))
+    if u is None:
         return None
-    raw = de.get_value(de.read_text(u, "0/U"), f"boundaryField/{patch}/uniformValue", where="0/U")
-    if raw is None or not raw.strip().startswith("table"):
+    raw = dicts.get(u, ("boundaryField", patch, "uniformValue"), where=f"0/{u.name}")
+    if not (isinstance(raw, tuple) and len(raw) == 2 and raw[0] == "table"):
         return None
-    nums = [float(x) for x in de.parse_words(raw.strip()[len("table"):])]
-    if len(nums) % 4:
+    try:
+        pts = [(float(t), [float(c) for c in v]) for t, v in raw[1]]
+    except (TypeError, ValueError):
         return None
-    pts = [(nums[i], nums[i + 1:i + 4]) for i in range(0, len(nums), 4)]
+    if not all(len(v) == 3 for _, v in pts):
+        return None
     mag = [sum(c * c for c in v) ** 0.5 for _, v in pts]
     d = pts[-1][1] if mag[-1] > 0 else [1.0, 0.0, 0.0]
     if len(pts) == 2:
@@ -98,19 +101,19 @@ def read_ramp(case: str | Path, patch: str = "inlet") -> Ramp | None:
     return None
 
 
-def _direction_of(raw_entry: str | None) -> tuple[float, float, float] | None:
-    if not raw_entry:
+def _direction_of(value) -> tuple[float, float, float] | None:
+    if value is None:
         return None
-    nums = []
-    for w in de.parse_words(raw_entry):
-        try:
-            nums.append(float(w))
-        except ValueError:
-            pass
-    if len(nums) >= 3:
-        v = nums[-3:]
-        if any(v):
-            return (v[0], v[1], v[2])
+    if isinstance(value, tuple) and len(value) == 2 and value[0] == "table":
+        value = value[1][-1][1] if value[1] else None
+    if isinstance(value, tuple) and len(value) == 2 and value[0] == "uniform":
+        value = value[1]
+    try:
+        v = [float(x) for x in value]
+    except (TypeError, ValueError):
+        return None
+    if len(v) == 3 and any(v):
+        return (v[0], v[1], v[2])
     return None
 
 
@@ -122,32 +125,29 @@ def apply_ramp(case: str | Path, start: float, end: float, duration: float, *, p
     del r0  # checks the numbers before any file is read
     if int(writes) < 1:
         raise InputError("--writes", f"must be >= 1, got {writes!r}")
-    ufile = case / "0" / "U"
-    if not ufile.is_file():
-        raise InputError("CASE", f"{case}: no 0/U")
-    text = de.read_text(ufile, "0/U")
-    entry = de.find_entry(text, f"boundaryField/{patch}", where="0/U")
-    if entry is None or not entry.is_dict:
-        names = de.list_entries(text, "boundaryField", where="0/U")
+    ufile = velocity_file(case)
+    if ufile is None:
+        raise InputError("CASE", f"{case}: no 0/U (nor 0/U.<continuousPhase>)")
+    where = f"0/{ufile.name}"
+    names = dicts.keys(ufile, "boundaryField", where=where)
+    entry = dicts.get(ufile, ("boundaryField", patch), where=where)
+    if not isinstance(entry, dict):
         raise InputError("--patch", f"no boundary entry {patch!r} in {ufile} (entries: {', '.join(names)})")
-    typ = (de.get_value(text, f"boundaryField/{patch}/type", where="0/U") or "").strip()
+    typ = str(entry.get("type", "")).strip()
     if direction is None:
-        old = de.get_value(text, f"boundaryField/{patch}/uniformValue") or de.get_value(
-            text, f"boundaryField/{patch}/value")
-        direction = _direction_of(old) or (1.0, 0.0, 0.0)
+        direction = _direction_of(entry.get("uniformValue")) or _direction_of(entry.get("value")) or (1.0, 0.0, 0.0)
     r = Ramp(float(start), float(end), float(duration), float(hold), tuple(direction))
+    table = dicts.Raw(r.table())
     if typ == "uniformFixedValue":
-        de.edit_file(ufile, [("value", f"boundaryField/{patch}/uniformValue", r.table())])
+        dicts.set_entries(ufile, [(("boundaryField", patch, "uniformValue"), table)], where)
     else:
-        de.edit_file(ufile, [("block", f"boundaryField/{patch}",
-                              f"type            uniformFixedValue;\nuniformValue    {r.table()};")])
+        dicts.set_entries(ufile, [(("boundaryField", patch), {"type": "uniformFixedValue", "uniformValue": table})],
+                          where)
     cd = case / "system" / "controlDict"
-    edits = [("value", "endTime", _fmt(r.end_time)),
-             ("value", "writeInterval", _fmt(r.duration / int(writes)))]
-    ctext = de.read_text(cd, "system/controlDict")
-    wc = (de.get_value(ctext, "writeControl") or "").strip()
+    edits = [("endTime", float(_fmt(r.end_time))), ("writeInterval", float(_fmt(r.duration / int(writes))))]
+    wc = str(dicts.get(cd, "writeControl", "") or "").strip()
     if wc not in ("runTime", "adjustableRunTime", "adjustable"):
-        adjust = (de.get_value(ctext, "adjustTimeStep") or "no").strip() in ("yes", "on", "true")
-        edits.append(("value", "writeControl", "adjustableRunTime" if adjust else "runTime"))
-    de.edit_file(cd, edits)
+        adjust = str(dicts.get(cd, "adjustTimeStep", "no")).strip() in ("yes", "on", "true", "True")
+        edits.append(("writeControl", "adjustableRunTime" if adjust else "runTime"))
+    dicts.set_entries(cd, edits, "system/controlDict")
     return r

@@ -5,11 +5,20 @@ Steps (each logged to ``CASE/log.<step>``, appended on a restart):
 1. ``blockMesh`` if there is no ``constant/polyMesh`` and there is a ``system/blockMeshDict``;
 2. with ``--np N > 1``: ``numberOfSubdomains`` (and ``n`` of simple/hierarchical coefficients) set in
    ``system/decomposeParDict``, ``decomposePar -force`` unless the case is already decomposed for N ranks;
-3. spin-up: if the inlet ramp of ``0/U`` starts with a hold (see :mod:`.ramp`), the carrier flow alone
-   (``pimpleFoam``) is run to the end of the hold, so the particles are laid into a developed flow;
+3. spin-up: if the inlet ramp of ``0/U`` starts with a hold (see :mod:`.ramp`), the carrier flow alone is run
+   to the end of the hold, so the particles are laid into a developed flow: ``pimpleFoam -noFunctionObjects``
+   for ``pimpleKinematicParcelFoam`` and for the function-object route (stock pimpleFoam/pisoFoam with the
+   cloud as a function object), the case's own solver with ``solution/active false`` in the cloud's
+   properties (and ``-noFunctionObjects``) for solvers that own a cloud (DPMFoam); the end of the hold is
+   written (checked) and the files are restored exactly, also on an interrupt;
 4. the case's ``application`` (``pimpleKinematicParcelFoam``) to ``endTime`` (``startFrom latestTime``: a
    second call continues an interrupted run);
 5. in parallel, ``reconstructPar -newTimes`` so that renders and exports see the fields.
+
+Progress and monitoring: every log line goes through PyFoam's log analyzers (:mod:`.monitor`): a bar on a
+terminal (simulated time, %, ETA, fraction remaining, u*), plain lines otherwise. The processes themselves
+are started here, not by PyFoam's ``BasicRunner`` (which starts them through a shell in the caller's process
+group, so the ranks of an ``mpirun`` cannot be stopped as a group; see docs/cases.md).
 
 The OpenFOAM environment is taken from ``$RESUSFOAM_ROOT/.cache/ofenv.sh`` when the solver is not on PATH.
 A failing step raises :class:`RunError` with the last lines of its log.
@@ -28,11 +37,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError, RunFailure
-from . import dictedit as de
-from .case import check_library, control_value, time_dirs
+from . import dicts
+from .case import check_library, cloud_properties_path, control_value, route, time_dirs, velocity_file
+from .monitor import Progress
 from .ramp import read_ramp
-
-_TIME_RE = re.compile(rb"^Time = ([-+0-9.eE]+)\s*$", re.M)
 
 
 class RunError(RunFailure):
@@ -71,42 +79,6 @@ def tail(path: Path, n: int = 25) -> str:
     except OSError:
         return "(no log)"
     return "\n".join(lines[-n:])
-
-
-@dataclass
-class Progress:
-    """Progress bar on simulated time, on stderr (one updating line on a terminal, every 10 % otherwise)."""
-
-    t0: float
-    t1: float
-    label: str
-    enabled: bool = True
-    _last_decile: int = -1
-    _start: float = field(default_factory=time.monotonic)
-
-    def update(self, t: float) -> None:
-        if not self.enabled:
-            return
-        span = max(self.t1 - self.t0, 1e-300)
-        frac = min(max((t - self.t0) / span, 0.0), 1.0)
-        el = time.monotonic() - self._start
-        eta = el * (1 - frac) / frac if frac > 0 else float("nan")
-        if sys.stderr.isatty():
-            n = int(30 * frac)
-            sys.stderr.write(f"\r{self.label} [{'#' * n}{'.' * (30 - n)}] t = {t:.4g}/{self.t1:.4g} s "
-                             f"{100 * frac:5.1f}%  {el:6.0f} s elapsed, ETA {eta:5.0f} s ")
-            sys.stderr.flush()
-        else:
-            d = int(10 * frac)
-            if d > self._last_decile:
-                self._last_decile = d
-                print(f"{self.label}: t = {t:.4g}/{self.t1:.4g} s ({100 * frac:.0f} %), {el:.0f} s elapsed",
-                      file=sys.stderr, flush=True)
-
-    def done(self) -> None:
-        if self.enabled and sys.stderr.isatty():
-            sys.stderr.write("\n")
-            sys.stderr.flush()
 
 
 _RUNNING: set = set()
@@ -163,9 +135,7 @@ def run_step(cmd: list[str], case: Path, log: str, *, env: dict[str, str], progr
                         last = chunk.rfind(b"\n")
                         if last >= 0:
                             pos += last + 1
-                            times = _TIME_RE.findall(chunk[: last + 1])
-                            if times:
-                                progress.update(float(times[-1]))
+                            progress.feed(chunk[: last + 1].decode(errors="replace").splitlines())
             _kill_group(proc.pid)  # what the leader left behind in its group (e.g. ranks of a failed mpirun)
         except BaseException:
             _kill(proc)
@@ -254,11 +224,11 @@ def _kill(proc: subprocess.Popen) -> None:
 
 
 def find_spin_up(case: Path) -> float:
-    """End of the hold of the first ramp with a hold found in 0/U (0 if none)."""
-    u = case / "0" / "U"
-    if not u.is_file():
+    """End of the hold of the first ramp with a hold found in the velocity field (0 if none)."""
+    u = velocity_file(case)
+    if u is None:
         return 0.0
-    for patch in de.list_entries(u.read_text(), "boundaryField"):
+    for patch in dicts.keys(u, "boundaryField"):
         r = read_ramp(case, patch)
         if r is not None and r.hold > 0:
             return r.hold
@@ -275,20 +245,57 @@ def _set_decomposition(case: Path, n: int) -> None:
         p.write_text("FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n"
                      f"numberOfSubdomains {n};\nmethod          simple;\ncoeffs          {{ n ({n} 1 1); delta 0.001; }}\n")
         return
-    text = p.read_text()
-    edits = [("value", "numberOfSubdomains", str(n))]
-    method = (de.get_value(text, "method") or "").strip()
+    edits: list = [("numberOfSubdomains", n)]
+    method = str(dicts.get(p, "method", "")).strip()
     if method in ("simple", "hierarchical"):
         for key in ("coeffs", f"{method}Coeffs"):
-            if de.get_value(text, f"{key}/n") is not None:
-                edits.append(("value", f"{key}/n", f"({n} 1 1)"))
-    de.edit_file(p, edits)
+            if dicts.has(p, f"{key}/n"):
+                edits.append((f"{key}/n", [n, 1, 1]))
+    dicts.set_entries(p, edits, "system/decomposeParDict")
 
 
 def _latest_time(case: Path, np_: int) -> float:
-    base = case / "processor0" if np_ > 1 and (case / "processor0").is_dir() else case
-    t = [x for x, _ in time_dirs(base)]
+    t = [x for x, _ in time_dirs(case, parallel=np_ > 1 and (case / "processor0").is_dir())]
     return max(t) if t else 0.0
+
+
+#: solvers whose flow alone is pimpleFoam (the cloud is theirs); any other solver spins up with its cloud off
+FLOW_SOLVER = {"pimpleKinematicParcelFoam": "pimpleFoam", "icoUncoupledKinematicParcelFoam": "pimpleFoam"}
+
+
+def spin_up_plan(case: Path, app: str) -> tuple[str, list[Path]]:
+    """(solver, files edited for the spin-up) — see the module docstring."""
+    if app in FLOW_SOLVER:
+        return FLOW_SOLVER[app], []
+    if route(case) == "function-object":
+        return app, []
+    cp = cloud_properties_path(case)
+    return app, [cp] if cp.is_file() else []
+
+
+def _spin_up(case: Path, app: str, hold: float, np_: int, cmd, env, progress: bool, on_spawn) -> float:
+    solver, cloud_files = spin_up_plan(case, app)
+    cd = case / "system" / "controlDict"
+    saved = {p: p.read_bytes() for p in [cd, *cloud_files]}
+    log = f"log.{solver}" if solver != app else f"log.spinUp.{solver}"
+    try:
+        adjust = str(dicts.get(cd, "adjustTimeStep", "no")).strip() in ("yes", "on", "true", "True")
+        dicts.set_entries(cd, [("endTime", hold), ("writeInterval", hold),
+                               ("writeControl", "adjustableRunTime" if adjust else "runTime")], "system/controlDict")
+        for p in cloud_files:
+            dicts.set_entries(p, [("solution/active", False)], f"constant/{p.name}")
+        w = run_step(cmd(solver) + ["-noFunctionObjects"], case, log, env=env,
+                     progress=Progress(_latest_time(case, np_), hold, f"spin-up ({solver}, no cloud)", progress),
+                     on_spawn=on_spawn)
+    finally:
+        for p, data in saved.items():  # also on an interrupt: the case's own files are always restored
+            tmp = p.with_name(p.name + ".resusfoam.tmp")
+            tmp.write_bytes(data)
+            tmp.replace(p)
+    if abs(_latest_time(case, np_) - hold) > 1e-9 * max(1.0, hold):
+        raise RunError(f"spin-up of {case} ended at t = {_latest_time(case, np_):g} s without writing the end "
+                       f"of the hold t = {hold:g} s (see {log})")
+    return w
 
 
 def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, progress: bool = True,
@@ -302,10 +309,10 @@ def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, pro
     np = int(np)
     env = foam_env()
     times: dict[str, float] = {}
-    app = (control_value(case, "application") or "").strip()
+    app = str(control_value(case, "application") or "").strip()
     if not app:
         raise InputError("CASE", f"{case}: system/controlDict has no application entry")
-    end_time = de.parse_scalar(control_value(case, "endTime"), "controlDict/endTime")
+    end_time = dicts.to_float(control_value(case, "endTime"), "controlDict/endTime")
     if not (case / "constant" / "polyMesh").is_dir():
         if not (case / "system" / "blockMeshDict").is_file():
             raise InputError("CASE", f"{case}: no mesh (constant/polyMesh) and no system/blockMeshDict")
@@ -324,16 +331,7 @@ def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, pro
 
     hold = find_spin_up(case) if spin_up is None else float(spin_up)
     if hold > 0 and _latest_time(case, np) < hold * (1 - 1e-9):
-        cd = case / "system" / "controlDict"
-        original = cd.read_text()
-        try:
-            de.edit_file(cd, [("value", "endTime", f"{hold:.10g}"), ("value", "writeInterval", f"{hold:.10g}")])
-            times["spinUp"] = run_step(cmd("pimpleFoam"), case, "log.pimpleFoam", env=env,
-                                       progress=Progress(0.0, hold, "spin-up (pimpleFoam)", progress), on_spawn=on_spawn)
-        finally:
-            tmp = cd.with_name(cd.name + ".resusfoam.tmp")
-            tmp.write_text(original)
-            tmp.replace(cd)  # also on an interrupt: the case's own endTime is always restored
+        times["spinUp"] = _spin_up(case, app, hold, np, cmd, env, progress, on_spawn)
     t_start = _latest_time(case, np)
     times[app] = run_step(cmd(app), case, f"log.{app}", env=env,
                           progress=Progress(t_start, end_time, app, progress), on_spawn=on_spawn)

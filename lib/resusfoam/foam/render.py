@@ -10,19 +10,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
 
 __all__ = ["render_deposit"]
 
 
 def _box(case: Path, patch: str):
-    from .foam import case as fc, dictedit as de
+    from . import case as fc
 
     for m in fc.models(case):
-        if patch in m.patches and m.monolayer.get("box"):
-            v = [float(x) for x in de.parse_words(m.monolayer["box"])]
-            if len(v) == 6:
-                return v[:3], v[3:]
+        if patch in m.patches and m.box is not None:
+            return m.box
     return None
 
 
@@ -30,10 +28,10 @@ def render_deposit(case: str | Path, *, times: list[str] | None = None, field: s
                    out: str | Path | None = None, patch: str | None = None,
                    window: tuple[int, int] = (1200, 260)) -> Path:
     """Render ``field`` on the deposit patch at ``times`` into one PNG; returns its path."""
-    from .foam import case as fc
-    from .foam.fields import SURFACE_FIELDS, _pyvista, default_patch, field_times, patch_at, reader, select_times
+    from . import case as fc
+    from .fields import SURFACE_FIELDS, _pyvista, default_patch, field_times, patch_at, reader, select_times
 
-    from .inputs import plot_output
+    from ..inputs import plot_output
 
     case = fc.check_case(case)
     plot_output("--out", out or case / "deposit.png")
