@@ -41,6 +41,34 @@ def _ramp(args: argparse.Namespace) -> int:
     return 0
 
 
+def _region(text: str | None):
+    if text is None:
+        return None
+    parts = text.split(",")
+    try:
+        v = tuple(float(x) for x in parts)
+    except ValueError:
+        v = ()
+    if len(v) != 4:
+        raise InputError("--region", f"expected xmin,xmax,zmin,zmax (4 numbers), got {text!r}")
+    return v
+
+
+def _attach(args: argparse.Namespace) -> int:
+    from .attach import attach
+
+    coeffs = {k: getattr(args, k) for k in ("contact_radius", "jkr_force", "roughness_factor", "density")
+              if getattr(args, k) is not None}
+    if args.diameter is not None:
+        coeffs["radius"] = 0.5 * args.diameter
+    if args.calibration and (args.material or coeffs):
+        raise InputError("--calibration", "give either --calibration or --material/the coefficients, not both")
+    r = attach(_case(args), args.patches, material=args.material, coefficients=coeffs or None, route=args.route,
+               monolayer=args.monolayer, region=_region(args.region), calibration=args.calibration)
+    print(r.summary())
+    return 0
+
+
 def _set(args: argparse.Namespace) -> int:
     from .dicts import edit_file
 
@@ -113,7 +141,8 @@ def _compare(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise InputError("--seed", f"must be >= 0, got {args.seed}")
     cmp = compare_case(args.case, patch=args.patch, csv=args.csv, model=args.model, particles=args.particles,
-                       seed=args.seed, out_csv=args.out, out_png=args.plot or "default", rnr=not args.no_rnr)
+                       seed=args.seed, out_csv=args.out, out_png=args.plot or "default", rnr=not args.no_rnr,
+                       faces=False if args.area_mean else None)
     print(summary(cmp))
     return 0
 
@@ -162,6 +191,35 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--patch", default=None, help="deposit patch to export (default: the first one found)")
     p.add_argument("--out", default=None, help="output CSV path (default: CASE/resuspension.csv)")
     p.set_defaults(func=_collect)
+
+    p = sub.add_parser(
+        "attach", formatter_class=fmt,
+        help="make an existing case resuspension-ready (libs, cloud, wallDeposition, wallResuspension, monolayer)",
+        description="Edit CASE in place, idempotently, keeping its formatting: libs (libresusFoam.so) in "
+        "controlDict; the cloud (created with every entry v1912 requires, or completed when the case has one, "
+        "e.g. DPMFoam); wallDeposition for every non-constraint patch (deposit on --patches, rebound on the other "
+        "walls, escape on the other patches); a wallResuspension entry with the material's coefficients and the "
+        "model defaults (or a calibration) and a monolayer; the carrier density the route reads (rho for the "
+        "function object, rhoInf for pimpleKinematicParcelFoam); constant/g if missing; a PyFoam customRegexp. "
+        "Refuses non-wall deposit patches and MPPIC clouds.")
+    p.add_argument("case", metavar="CASE", help="OpenFOAM case directory (meshed, or with a blockMeshDict)")
+    p.add_argument("--patches", nargs="+", required=True, metavar="P", help="wall patches that hold the deposit")
+    p.add_argument("--material", default=None, help="material of resusfoam.materials (default glass72)")
+    p.add_argument("--contact-radius", type=float, default=None, metavar="A0", help="JKR contact radius a0 [m]")
+    p.add_argument("--jkr-force", type=float, default=None, metavar="F", help="JKR pull-off force [N]")
+    p.add_argument("--roughness-factor", type=float, default=None, metavar="FR", help="f_r [-]")
+    p.add_argument("--diameter", type=float, default=None, metavar="D", help="particle diameter [m]")
+    p.add_argument("--density", type=float, default=None, metavar="RHO", help="particle density [kg/m3]")
+    p.add_argument("--route", choices=["function-object", "solver"], default=None,
+                   help="function-object: stock pimpleFoam/pisoFoam + icoUncoupledKinematicCloud; solver: "
+                   "pimpleKinematicParcelFoam (default: function-object for flow solvers, solver for cloud solvers)")
+    p.add_argument("--monolayer", type=int, default=None, metavar="N",
+                   help="parcels of the monolayer laid on the first patch at the first step (0: none; default 10000)")
+    p.add_argument("--region", default=None, metavar="XMIN,XMAX,ZMIN,ZMAX",
+                   help="lay the monolayer only where xmin < x < xmax and zmin < z < zmax [m]")
+    p.add_argument("--calibration", default=None, metavar="FIT.toml",
+                   help="particle and model parameters of `resusfoam calibrate`")
+    p.set_defaults(func=_attach)
 
     p = sub.add_parser(
         "ramp", formatter_class=fmt,
@@ -225,6 +283,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default=None, help="deviation table (default: CASE/compare.csv)")
     p.add_argument("--plot", default=None, help="overlay plot PNG (default: CASE/resuspension.png)")
     p.add_argument("--no-rnr", action="store_true", help="skip Rock'n'Roll")
+    p.add_argument("--area-mean", action="store_true",
+                   help="drive the KMC with the area-mean u* even when the case wrote a face history (default: face by "
+                   "face when CASE/postProcessing has <patch>_uTau.dat, see faceHistoryInterval)")
     p.set_defaults(func=_compare)
 
     p = sub.add_parser(

@@ -131,3 +131,71 @@ def collect_case(case: str | Path, patch: str | None = None, out: str | Path | N
     if patch not in series:
         raise InputError("--patch", f"no output for patch {patch!r}; available: {sorted(series)}")
     return write_csv(series[patch], out or Path(case) / "resuspension.csv")
+
+
+@dataclass
+class FaceHistory:
+    """u* of every deposit face over time (``faceHistoryInterval`` > 0), restarts merged.
+
+    ``faces``: (n, 5) x y z area deposited (deposited = parcels on the face when the first segment's history
+    starts, at ``time[0]``); ``time``: (m,); ``u_tau``: (m, n) [m/s]."""
+
+    patch: str
+    faces: np.ndarray
+    time: np.ndarray
+    u_tau: np.ndarray
+
+    @property
+    def deposited(self) -> np.ndarray:
+        return self.faces[:, 4]
+
+    @property
+    def centres(self) -> np.ndarray:
+        return self.faces[:, :3]
+
+
+def _numeric_rows(path: Path, width: int | None = None) -> np.ndarray:
+    rows = []
+    with open(path) as fh:
+        for line in fh:
+            if not line.strip() or line.startswith("#"):
+                continue
+            try:
+                r = [float(x) for x in line.split()]
+            except ValueError:
+                continue
+            if width is None:
+                width = len(r)
+            if len(r) == width:
+                rows.append(r)
+    return np.array(rows, dtype=float).reshape(-1, width or 0)
+
+
+def face_history(case: str | Path, patch: str, cloud: str | None = None, model: str | None = None) -> FaceHistory | None:
+    """The face history of ``patch`` (None if the case did not write one)."""
+    try:
+        mdirs = find_series_dirs(Path(case), cloud, model)
+    except InputError:
+        return None
+    for mdir in mdirs:
+        segments = sorted((d for d in mdir.iterdir() if d.is_dir() and _float_dir(d) is not None), key=_float_dir)
+        faces = None
+        merged = None
+        for seg in segments:
+            ff, uf = seg / f"{patch}_faces.dat", seg / f"{patch}_uTau.dat"
+            if not (ff.is_file() and uf.is_file()):
+                continue
+            fr = _numeric_rows(ff, 5)
+            if faces is None:
+                faces = fr
+            elif fr.shape[0] != faces.shape[0]:
+                raise InputError("CASE", f"{ff}: {fr.shape[0]} faces, the first segment has {faces.shape[0]}")
+            rows = _numeric_rows(uf, faces.shape[0] + 1)
+            start = _float_dir(seg)
+            if merged is None:
+                merged = rows
+            else:
+                merged = np.vstack([merged[merged[:, 0] <= start + 1e-12 * max(1.0, abs(start))], rows])
+        if faces is not None and merged is not None and merged.shape[0] >= 1:
+            return FaceHistory(patch, faces, merged[:, 0], merged[:, 1:])
+    return None

@@ -5,7 +5,15 @@ the 0D material (radius from the monolayer diameter, density rho0, a0, F_JKR, f_
 (adhesion spread, mechanism, lift, frequency model and k, aerodynamic noise and cv) are built
 (:mod:`.case`), and the fluid (rhoInf, nu, |g|).
 
-* KMC (:func:`resusfoam.zerod.kmc.run_kmc`, exact sampler) driven by the area-mean u*(t) of the CSV. Where the
+* KMC face by face, when the case wrote a face history (``faceHistoryInterval`` > 0, written by
+  ``resusfoam attach``): every deposit face i holding n_i parcels when the history starts (t0) gets its own
+  KMC run driven by that face's u*_i(t) from the cloud's first step on; its survival conditional on t0,
+  g_i(t) = f_i(t)/f_i(t0), weighted by n_i gives the CFD's expected remaining
+  sum_i n_i g_i(t) (divided by the deposited number, as the CFD fraction). This is what a wall with
+  non-uniform shear needs (pitzDaily's lower wall): the area-mean u* of a non-uniform wall is not the u* any
+  parcel sees. sigma = sqrt(sum_i n_i g_i (1 - g_i) (1 + n_i/(M_i f_i(t0)))) / N (binomial per face, M_i
+  KMC particles of face i). Rows before t0 are not compared.
+* otherwise KMC (:func:`resusfoam.zerod.kmc.run_kmc`, exact sampler) driven by the area-mean u*(t) of the CSV. Where the
   assumptions coincide (one u* over the strip, no re-deposition, the same noise treatment) the CFD and the KMC
   sample the same process, so their difference is statistical only.
 * Rock'n'Roll (:func:`resusfoam.zerod.rnr.run_rnr`): a different model (burst frequency, rocking moment with
@@ -42,6 +50,8 @@ class Comparison:
     n_kmc: int
     model: str
     material: object
+    method: str = "area-mean"
+    faces: int = 0
 
     @property
     def max_abs_z(self) -> float:
@@ -90,8 +100,11 @@ def pick_model(case: Path, patch: str | None, model: str | None = None) -> fc.Re
 def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path | None = None,
                  model: str | None = None, particles: int | None = None, seed: int = 0,
                  out_csv: str | Path | None = None, out_png: str | Path | None = "default",
-                 rnr: bool = True, title: str | None = None) -> Comparison:
-    """Run the 0D models for ``case`` and write the deviation table and the overlay plot."""
+                 rnr: bool = True, title: str | None = None, faces: bool | None = None) -> Comparison:
+    """Run the 0D models for ``case`` and write the deviation table and the overlay plot.
+
+    ``faces``: None (default) compares face by face when the case wrote a face history, True requires it,
+    False uses the area-mean u*."""
     from ..zerod.drive import Drive
     from ..zerod.kmc import run_kmc
 
@@ -118,10 +131,24 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
     tt = np.concatenate([[t[0] - dt0], t])
     uu = np.concatenate([[u[0]], u])
     drive = Drive.from_arrays(tt, uu, source=f"{case}/resuspension.csv")
-    n_kmc = int(particles) if particles is not None else max(20 * n_cfd, 20000)
-    check_size("--particles", n_kmc, KMC_BYTES_PER_PARTICLE, "particles (default: 20 x CFD parcels)")
-    k = run_kmc(drive, mat, params, fluid=fluid, particles=n_kmc, seed=seed, output_times=t)
-    fk = k.fraction_remaining
+    from .collect import face_history
+
+    fh = face_history(case, m.deposit_patch, model=m.name) if faces is not False else None
+    if faces and fh is None:
+        raise InputError("--faces", f"{case}: no face history of {m.deposit_patch} (set faceHistoryInterval > 0)")
+    method, n_faces = "area-mean", 0
+    if fh is not None and fh.deposited.sum() > 0:
+        method = "face-by-face"
+        t_c, f_c, fk, sigma, n_kmc, n_faces = _face_by_face(fh, t, f, n_cfd, dt0, mat, params, fluid, particles, seed)
+        keep = np.isin(t, t_c)
+        t, u, f = t[keep], u[keep], f[keep]
+    else:
+        n_kmc = int(particles) if particles is not None else max(20 * n_cfd, 20000)
+        check_size("--particles", n_kmc, KMC_BYTES_PER_PARTICLE, "particles (default: 20 x CFD parcels)")
+        k = run_kmc(drive, mat, params, fluid=fluid, particles=n_kmc, seed=seed, output_times=t)
+        fk = k.fraction_remaining
+        fcl = np.clip(fk, 1.0 / n_cfd, 1 - 1.0 / n_cfd)
+        sigma = np.sqrt(fcl * (1 - fcl) * (1.0 / n_cfd + 1.0 / n_kmc))
     if rnr:
         from ..zerod.rnr import RnrParams, run_rnr
 
@@ -133,10 +160,8 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
         fr = run_rnr(drive, mat, rp, fluid=fluid, output_times=t).fraction_remaining
     else:
         fr = np.full_like(t, np.nan)
-    fcl = np.clip(fk, 1.0 / n_cfd, 1 - 1.0 / n_cfd)
-    sigma = np.sqrt(fcl * (1 - fcl) * (1.0 / n_cfd + 1.0 / n_kmc))
     z = (f - fk) / sigma
-    cmp = Comparison(t, u, f, fk, fr, sigma, z, n_cfd, n_kmc, m.name, mat)
+    cmp = Comparison(t, u, f, fk, fr, sigma, z, n_cfd, n_kmc, m.name, mat, method, n_faces)
     out_csv = Path(out_csv) if out_csv else case / "compare.csv"
     table = np.column_stack([t, u, f, fk, fr, sigma, z])
     atomic_write("--out", out_csv, lambda tmp: np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS),
@@ -148,11 +173,58 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
     return cmp
 
 
+def _face_by_face(fh, t, f, n_cfd, dt0, mat, params, fluid, particles, seed):
+    """KMC per deposit face on its own u*(t); returns (times compared, CFD fraction, KMC fraction, sigma,
+    KMC particles in all, faces used)."""
+    from ..inputs import check_size
+    from ..zerod.drive import Drive
+    from ..zerod.kmc import run_kmc
+
+    n_i = np.rint(fh.deposited).astype(int)
+    used = np.nonzero(n_i > 0)[0]
+    t0 = float(fh.time[0])
+    sel = t >= t0 - 1e-12 * max(1.0, abs(t0))
+    tc = t[sel]
+    if tc.size < 2:
+        raise InputError("CASE", "fewer than 2 rows of the CFD series after the face history starts")
+    # the cloud's first step ends at t[0]: each face's drive starts one step earlier, at its first u*
+    th = np.concatenate([[min(t[0], t0) - dt0], fh.time])
+    per = 20 if particles is None else None
+    total = int(particles) if particles is not None else 20 * int(n_i.sum())
+    check_size("--particles", total, KMC_BYTES_PER_PARTICLE, "particles (default: 20 x CFD parcels)")
+    out_t = np.concatenate([[t0], tc[tc > t0]]) if not np.isclose(tc[0], t0) else tc
+    remaining = np.zeros(out_t.size)
+    var = np.zeros(out_t.size)
+    n_tot = 0
+    for j, i in enumerate(used):
+        m_i = max(per * n_i[i], 200) if per else max(int(round(total * n_i[i] / n_i.sum())), 200)
+        uu = np.concatenate([[fh.u_tau[0, i]], fh.u_tau[:, i]])
+        drive = Drive.from_arrays(th, uu, source=f"face {i} of {fh.patch}")
+        k = run_kmc(drive, mat, params, fluid=fluid, particles=m_i, seed=seed + 7919 * (j + 1), output_times=out_t)
+        fi = k.fraction_remaining
+        f0 = max(fi[0], 1.0 / m_i)
+        g = np.clip(fi / f0, 0.0, 1.0)
+        remaining += n_i[i] * g
+        gc = np.clip(g, 0.5 / n_i[i], 1 - 0.5 / n_i[i])
+        var += n_i[i] * gc * (1 - gc) * (1 + n_i[i] / (m_i * f0))
+        n_tot += m_i
+    fk = remaining / n_cfd
+    sigma = np.sqrt(var) / n_cfd
+    keep = np.isin(tc, out_t)
+    fk_at = np.interp(tc, out_t, fk)
+    sg_at = np.interp(tc, out_t, sigma)
+    sg_at = np.maximum(sg_at, 0.5 / n_cfd)
+    del keep
+    return tc, f[sel], fk_at, sg_at, n_tot, int(used.size)
+
+
 def plot_comparison(cmp: Comparison, path: str | Path, title: str) -> Path:
     from ..plots import Curve, plot_curves
 
+    how = (f"0D KMC face by face on each face's u*(t) ({cmp.faces} faces, N = {cmp.n_kmc})"
+           if cmp.method == "face-by-face" else f"0D KMC on the CFD u*(t) (N = {cmp.n_kmc})")
     curves = [Curve(cmp.u_tau, cmp.fraction_cfd, f"CFD (N = {cmp.n_cfd})", "-"),
-              Curve(cmp.u_tau, cmp.fraction_kmc, f"0D KMC on the CFD u*(t) (N = {cmp.n_kmc})", "--")]
+              Curve(cmp.u_tau, cmp.fraction_kmc, how, "--")]
     if np.all(np.isfinite(cmp.fraction_rnr)):
         curves.append(Curve(cmp.u_tau, cmp.fraction_rnr, "Rock'n'Roll on the CFD u*(t)", ":"))
     note = f"CFD - KMC: max |z| = {cmp.max_abs_z:.2f}, rms z = {cmp.rms_z:.2f} (z in units of the statistical error)"
@@ -163,7 +235,8 @@ def plot_comparison(cmp: Comparison, path: str | Path, title: str) -> Path:
 def summary(cmp: Comparison) -> str:
     lines = [f"model {cmp.model}: CFD N = {cmp.n_cfd}, KMC N = {cmp.n_kmc}; final fraction CFD "
              f"{cmp.fraction_cfd[-1]:.4f}, KMC {cmp.fraction_kmc[-1]:.4f}, RnR {cmp.fraction_rnr[-1]:.4f}",
-             f"deviation CFD - KMC: max |z| = {cmp.max_abs_z:.2f}, rms z = {cmp.rms_z:.2f}"]
+             f"deviation CFD - KMC ({cmp.method}{f', {cmp.faces} faces' if cmp.faces else ''}): "
+             f"max |z| = {cmp.max_abs_z:.2f}, rms z = {cmp.rms_z:.2f}"]
     for lev in (0.9, 0.5, 0.1):
         lines.append(f"u* at {int(round(100 * (1 - lev)))} % removal [m/s]: CFD {cmp.u_at_fraction('cfd', lev):.4g}, "
                      f"KMC {cmp.u_at_fraction('kmc', lev):.4g}, RnR {cmp.u_at_fraction('rnr', lev):.4g}")

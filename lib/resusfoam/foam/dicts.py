@@ -102,12 +102,93 @@ def _value(v: Any, where: str) -> Any:
     return v
 
 
+def _equal(a: Any, b: Any) -> bool:
+    try:
+        import numpy as np
+
+        if isinstance(a, (str, bool)) or isinstance(b, (str, bool)):
+            return type(a) is type(b) and a == b or (isinstance(a, str) and isinstance(b, str) and a == b)
+        if hasattr(a, "value") and hasattr(b, "value"):
+            return a == b
+        return bool(np.array_equal(np.asarray(a, dtype=object if isinstance(a, tuple) else None),
+                                   np.asarray(b, dtype=object if isinstance(b, tuple) else None)))
+    except Exception:
+        return False
+
+
+def _flatten(f, k: tuple[str, ...], v: Any) -> list[tuple[tuple[str, ...], Any]]:
+    """A mapping set onto an existing dictionary becomes one item per leaf (existing entries edited in place,
+    the others added), so that setting the same mapping twice leaves the file unchanged."""
+    if isinstance(v, Mapping) and k in f and hasattr(f[k], "as_dict"):
+        out = []
+        for kk, vv in v.items():
+            out += _flatten(f, (*k, kk), vv)
+        return out
+    return [(k, v)]
+
+
 def _dumps(v: Any) -> str:
+    """OpenFOAM text of a value: numbers with up to 10 significant digits, lists in parentheses."""
     from foamlib._files._serialization import dumps
 
+    if isinstance(v, bool):
+        return "true" if v else "false"
     if isinstance(v, float):
         return f"{v:.10g}"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, str):
+        return v
+    if hasattr(v, "tolist") and not hasattr(v, "value"):
+        v = v.tolist()
+    if isinstance(v, list):
+        return "(" + " ".join(_dumps(x) for x in v) + ")"
+    if isinstance(v, tuple):
+        return " ".join(_dumps(x) for x in v)
     return dumps(v).decode()
+
+
+def _pretty(key: str, v: Any, ind: int) -> str:
+    """An entry as OpenFOAM text at indentation ``ind``; a small flat dictionary on one line."""
+    pad = " " * ind
+    if isinstance(v, Mapping):
+        if not v:
+            return f"{pad}{key}\n{pad}{{\n{pad}}}"
+        if all(not isinstance(x, Mapping) for x in v.values()) and len(v) <= 3 and \
+                sum(len(str(k)) + len(_dumps(x)) for k, x in v.items()) < 50:
+            inner = " ".join(f"{k} {_dumps(x)};" for k, x in v.items())
+            return f"{pad}{key} {{ {inner} }}" if inner else f"{pad}{key} {{}}"
+        return "\n".join([f"{pad}{key}", f"{pad}{{"] + [_pretty(k, x, ind + 4) for k, x in v.items()] + [f"{pad}}}"])
+    return f"{pad}{key:<15} {_dumps(v)};" if len(key) < 15 else f"{pad}{key} {_dumps(v)};"
+
+
+def _insert_new(f, k: tuple[str, ...], v: Any) -> bool:
+    """Write a new entry (whose parent exists) as text: at the end of its parent dictionary, indented like it,
+    or at the end of the file for a top-level entry. False if the parent cannot be located."""
+    parsed = f._get_parsed()
+    contents = bytes(parsed.contents)
+    if len(k) == 1:
+        text = contents.decode()
+        sep = "" if text.endswith("\n") else "\n"
+        Path(f.path).write_bytes((text + sep + "\n" + _pretty(k[0], v, 0) + "\n").encode())
+        return True
+    parent = k[:-1]
+    if parent not in parsed:
+        return False
+    start, end = parsed.entry_location(parent)
+    seg = contents[start:end].decode()
+    close = seg.rfind("}")
+    if close < 0:
+        return False
+    depth = len(parent)
+    line_start = seg.rfind("\n", 0, close) + 1
+    before_close = seg[line_start:close]
+    if before_close.strip():  # "name { a 1; }" on one line: put the new entry before the brace
+        new = seg[:close].rstrip() + "\n" + _pretty(k[-1], v, 4 * depth) + "\n" + " " * (4 * (depth - 1)) + seg[close:]
+    else:
+        new = seg[:line_start] + _pretty(k[-1], v, 4 * depth) + "\n" + seg[line_start:]
+    Path(f.path).write_bytes(contents[:start] + new.encode() + contents[end:])
+    return True
 
 
 def _replace_value(f, k: tuple[str, ...], v: Any) -> bool:
@@ -122,6 +203,8 @@ def _replace_value(f, k: tuple[str, ...], v: Any) -> bool:
     old = f[k]
     if hasattr(old, "as_dict"):
         return False
+    if _equal(old, v):
+        return True  # same value: the file is left as it is (idempotent edits, the user's spelling kept)
     start, end = parsed.entry_location(k)
     seg = bytes(parsed.contents[start:end]).decode()
     lead = len(seg) - len(seg.lstrip())
@@ -151,9 +234,20 @@ def set_entries(path: str | Path, items: Iterable[tuple[str | tuple[str, ...], A
     where = where or str(path)
     items = [(entry_keys(e), _value(v, f"{where}:{'/'.join(entry_keys(e))}")) for e, v in items]
     try:
+        f = open_file(path, where)
+        flat = []
         for k, v in items:
+            flat += _flatten(f, k, v)
+        for k, v in flat:
             f = open_file(path, where)
             if _replace_value(f, k, v):
+                continue
+            for i in range(1, len(k)):
+                f = open_file(path, where)
+                if k[:i] not in f:
+                    _insert_new(f, k[:i], {})
+            f = open_file(path, where)
+            if _insert_new(f, k, v):
                 continue
             f = open_file(path, where)
             with f:

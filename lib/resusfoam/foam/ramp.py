@@ -150,4 +150,10 @@ def apply_ramp(case: str | Path, start: float, end: float, duration: float, *, p
         adjust = str(dicts.get(cd, "adjustTimeStep", "no")).strip() in ("yes", "on", "true", "True")
         edits.append(("writeControl", "adjustableRunTime" if adjust else "runTime"))
     dicts.set_entries(cd, edits, "system/controlDict")
+    from .case import cloud_properties_path, models
+
+    for m in models(case):  # a face history, when on, gets ~100 rows over the ramp
+        if float(m.coeffs.get("faceHistoryInterval", 0) or 0) > 0:
+            dicts.set_entries(cloud_properties_path(case), [(("cloudFunctions", m.name, "faceHistoryInterval"),
+                                                             float(f"{r.duration / 100:.6g}"))])
     return r
