@@ -36,7 +36,10 @@ def _ramp(args: argparse.Namespace) -> int:
     direction = tuple(args.direction) if args.direction else None
     r = apply_ramp(args.case, args.start, args.end, args.duration, patch=args.patch, hold=args.hold,
                    writes=args.writes, direction=direction)
-    print(f"{args.case}: 0/U {args.patch}: {r.table()}; endTime {r.end_time:g} s, "
+    from .case import velocity_file
+
+    vf = velocity_file(Path(args.case))
+    print(f"{args.case}: 0/{vf.name if vf else 'U'} {args.patch}: {r.table()}; endTime {r.end_time:g} s, "
           f"writeInterval {r.duration / args.writes:g} s")
     return 0
 

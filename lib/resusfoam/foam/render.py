@@ -3,6 +3,10 @@
 One panel per write time, the deposit patch seen from the fluid side, coloured by a library surface field
 (default ``resuspensionDepositedNumber``, particles per m2), restricted to the monolayer's box when it has one,
 with one colour scale for all panels so that the panels compare.
+
+Quasi-2D cases (pitzDaily, a channel one cell deep: the deposit patch is a strip whose width is under 1/20 of
+its length) would give a line nobody can read; they get a profile along the wall instead (matplotlib): the
+field against the wall's long coordinate, one curve per write time.
 """
 from __future__ import annotations
 
@@ -57,6 +61,11 @@ def render_deposit(case: str | Path, *, times: list[str] | None = None, field: s
     vmax = max(float(np.max(m.cell_data[field])) for _, m in meshes) or 1.0
     out = Path(out) if out else case / "deposit.png"
     out.parent.mkdir(parents=True, exist_ok=True)
+    b = meshes[0][1].bounds
+    spans = np.array([b[1] - b[0], b[3] - b[2], b[5] - b[4]])
+    order = np.argsort(spans)
+    if spans[order[2]] > 0 and (_is_2d(case) or spans[order[1]] < spans[order[2]] / 20):
+        return _profile(meshes, field, int(order[2]), patch, out, case)
     n = len(meshes)
     pl = pv.Plotter(off_screen=True, shape=(n, 1), window_size=(window[0], window[1] * n), border=False)
     try:
@@ -76,4 +85,44 @@ def render_deposit(case: str | Path, *, times: list[str] | None = None, field: s
         tmp.replace(out)
     finally:
         pl.close()
+    return out
+
+
+def _is_2d(case: Path) -> bool:
+    """The mesh has an empty (or wedge) patch: a quasi-2D case, one cell deep."""
+    from .attach import patch_types
+
+    try:
+        return any(t in ("empty", "wedge") for t in patch_types(case).values())
+    except InputError:
+        return False
+
+
+def _profile(meshes, field: str, axis: int, patch: str, out: Path, case: Path) -> Path:
+    """Field along the wall's long coordinate, one curve per time (quasi-2D cases)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..inputs import atomic_write
+
+    units = {"resuspensionDepositedNumber": "1/m2", "resuspensionDepositedMass": "kg/m2",
+             "resuspensionReleaseRate": "1/(m2 s)", "resuspensionFrictionVelocity": "m/s"}
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for t, m in meshes:
+        x = m.cell_centers().points[:, axis]
+        v = np.asarray(m.cell_data[field], dtype=float)
+        i = np.argsort(x)
+        ax.plot(x[i], v[i], "-", lw=1.2, label=f"t = {t:g} s")
+    ax.set_xlabel(f"{'xyz'[axis]} along {patch} [m]")
+    ax.set_ylabel(f"{field} [{units.get(field, '-')}]")
+    ax.set_title(f"{case.resolve().name}: {field} along {patch} (quasi-2D case: profile)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    try:
+        atomic_write("--out", out, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+    finally:
+        plt.close(fig)
     return out

@@ -248,10 +248,29 @@ def _set_decomposition(case: Path, n: int) -> None:
     edits: list = [("numberOfSubdomains", n)]
     method = str(dicts.get(p, "method", "")).strip()
     if method in ("simple", "hierarchical"):
+        axis = _longest_axis(case)
+        split = [1, 1, 1]
+        split[axis] = n
         for key in ("coeffs", f"{method}Coeffs"):
             if dicts.has(p, f"{key}/n"):
-                edits.append((f"{key}/n", [n, 1, 1]))
+                edits.append((f"{key}/n", split))
     dicts.set_entries(p, edits, "system/decomposeParDict")
+
+
+def _longest_axis(case: Path) -> int:
+    """Axis (0, 1, 2) along which the domain is longest (blockMeshDict's vertices; x if unknown): a simple split
+    across it keeps the processor boundaries small (Goldschmidt: 2 cells in x, 90 in z)."""
+    bm = case / "system" / "blockMeshDict"
+    try:
+        v = dicts.get(bm, "vertices") if bm.is_file() else None
+        import numpy as np
+
+        a = np.asarray(v, dtype=float)
+        if a.ndim == 2 and a.shape[1] == 3:
+            return int(np.argmax(a.max(axis=0) - a.min(axis=0)))
+    except (InputError, TypeError, ValueError):
+        pass
+    return 0
 
 
 def _latest_time(case: Path, np_: int) -> float:

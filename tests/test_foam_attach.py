@@ -1,0 +1,190 @@
+"""`resusfoam attach` on copies of the stock v1912 tutorials (Debian openfoam-examples), then
+ramp -> run -> collect -> compare -> render, serial and on 2 ranks; MPPIC refused; idempotence and layout."""
+from __future__ import annotations
+
+import difflib
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from resusfoam.cli import main
+from resusfoam.errors import InputError
+
+from foamtools import ROOT, ensure_built, foam, read_csv
+
+EXAMPLES = next((p for p in (Path("/usr/share/doc/openfoam-examples/examples"),
+                             Path("/usr/share/openfoam/tutorials")) if p.is_dir()), None)
+PITZ = "incompressible/pimpleFoam/RAS/pitzDaily"
+GOLD = "lagrangian/DPMFoam/Goldschmidt"
+RESUSFOAM = [sys.executable, "-m", "resusfoam.cli"]
+
+needs_examples = pytest.mark.skipif(EXAMPLES is None, reason="openfoam-examples not installed "
+                                    "(scripts/install-openfoam.sh installs it)")
+
+
+def stock(name: str, dst: Path, mesh: bool = True) -> Path:
+    shutil.copytree(EXAMPLES / name, dst)
+    for p in dst.rglob("*"):
+        p.chmod(0o755 if p.is_dir() else 0o644)
+    dst.chmod(0o755)
+    if mesh:
+        foam("blockMesh", dst)
+    return dst
+
+
+def _removed_lines(old: str, new: str) -> list[str]:
+    return [ln for ln in difflib.ndiff(old.splitlines(), new.splitlines()) if ln.startswith("- ")]
+
+
+def rf(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    import os
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "lib"))
+    r = subprocess.run(RESUSFOAM + list(args), capture_output=True, text=True, env=env, cwd=cwd, timeout=1200)
+    assert r.returncode == 0, f"resusfoam {' '.join(args)}: {r.stdout}\n{r.stderr}"
+    return r
+
+
+@needs_examples
+def test_attach_pitzDaily_is_idempotent_and_keeps_the_files(tmp_path):
+    case = stock(PITZ, tmp_path / "pitzDaily", mesh=False)
+    files = ["system/controlDict", "constant/transportProperties", "0/U"]
+    old = {f: (case / f).read_text() for f in files}
+    # no mesh yet: the patches come from blockMeshDict
+    assert main(["attach", str(case), "--patches", "lowerWall", "--monolayer", "300"]) == 0
+    first = {p: p.read_bytes() for p in case.rglob("*") if p.is_file()}
+    for f in files:  # only additions: no line of the user's files removed or changed
+        assert not _removed_lines(old[f], (case / f).read_text()), f
+    cd = (case / "system/controlDict").read_text()
+    assert 'libs            ("libresusFoam.so");' in cd and "icoUncoupledKinematicCloud" in cd
+    assert "rho             1.2;" in (case / "constant/transportProperties").read_text()
+    cp = (case / "constant/kinematicCloudProperties").read_text()
+    for k in ("stochasticCollisionModel none;", "surfaceFilmModel none;", "rho0", "solution",
+              "lowerWall { type deposit; }", "upperWall { type rebound; e 1; mu 0; }", "inlet { type escape; }",
+              "outlet { type escape; }", "faceHistoryInterval", "nParcels        300;"):
+        assert k in cp, k
+    assert "frontAndBack" not in cp  # empty: a constraint patch
+    assert (case / "customRegexp").is_file()
+    assert main(["attach", str(case), "--patches", "lowerWall", "--monolayer", "300"]) == 0
+    assert {p: p.read_bytes() for p in case.rglob("*") if p.is_file()} == first  # idempotent
+    # the schema's keywords only, with the calibrated defaults of zerod.kmc
+    from resusfoam.foam.case import kmc_params, models
+    from resusfoam.zerod.kmc import KmcParams
+
+    m = models(case)[0]
+    from resusfoam.foam import schema
+
+    assert set(m.coeffs) <= set(schema.MODEL_KEYWORDS)
+    assert kmc_params(m) == KmcParams()
+    with pytest.raises(InputError, match="not a wall"):
+        from resusfoam.foam.attach import attach
+
+        attach(case, ["inlet"])
+    with pytest.raises(InputError, match="no patch 'floor'"):
+        attach(case, ["floor"])
+
+
+@needs_examples
+def test_attach_refuses_mppic(tmp_path, capsys):
+    case = stock(GOLD, tmp_path / "mppic", mesh=False)
+    (case / "system/controlDict").write_text((case / "system/controlDict").read_text().replace(
+        "DPMFoam;", "MPPICFoam;"))
+    assert main(["attach", str(case), "--patches", "walls"]) == 2
+    err = capsys.readouterr().err
+    assert "MPPIC clouds are not supported" in err and "basicKinematicCollidingCloud" in err and "hangs" in err
+
+
+#: C++ bug (WallResuspension::writeFaceHistory, not this branch's code): `first = historyFiles_.empty()` stays
+#: true on the non-master ranks (only the master sizes historyFiles_), so from the second history row on they
+#: gather the face centres/areas/counts again while the master does not: MPI_ERR_TRUNCATE in MPI_Waitall
+#: (pitzDaily) or a hang (Goldschmidt) on 2 ranks. Until it is fixed the 2-rank runs below switch it off.
+FACE_HISTORY_PARALLEL_BUG = "writeFaceHistory: 'first' is per-rank (historyFiles_ sized on the master only)"
+
+
+def _no_face_history(case: Path) -> None:
+    rf("set", str(case), "constant/kinematicCloudProperties:cloudFunctions/resuspension/faceHistoryInterval=0")
+
+
+def _check_spin_up(case: Path, hold: float, spin_log: str) -> None:
+    log = (case / spin_log).read_text()
+    assert "-noFunctionObjects" in log or "wallResuspension" not in log
+    assert "resuspension " not in log, "the spin-up must run without the cloud"
+    d = read_csv(case / "resuspension.csv")
+    assert d["time"][0] > hold  # the cloud starts after the hold
+
+
+@pytest.mark.foam
+@needs_examples
+@pytest.mark.parametrize("np_", [1, 2])
+def test_pitzDaily_attach_ramp_run_collect_compare_render(tmp_path, np_):
+    """Stock pitzDaily (pimpleFoam + function object): copy -> attach -> ramp -> run -> collect -> compare ->
+    render. The lower wall's shear is far from uniform: compare drives the 0D model face by face with each
+    face's u*(t) and CFD and 0D agree within 4 sigma at every row."""
+    ensure_built()
+    case = stock(PITZ, tmp_path / f"pitzDaily{np_}")
+    rf("attach", str(case), "--patches", "lowerWall", "--monolayer", "3000", "--region", "0,0.2,-1,1")
+    rf("ramp", str(case), "--start", "1", "--end", "10", "--duration", "0.05", "--hold", "0.01", "--writes", "5")
+    if np_ > 1:
+        _no_face_history(case)
+    before = (case / "system/controlDict").read_bytes()
+    rf("run", str(case), "--np", str(np_))
+    assert (case / "system/controlDict").read_bytes() == before  # spin-up edits restored
+    assert (case / ("processor0/0.01" if np_ > 1 else "0.01")).is_dir(), "the end of the spin-up is written"
+    rf("collect", str(case))
+    _check_spin_up(case, 0.01, "log.spinUp.pimpleFoam")
+    d = read_csv(case / "resuspension.csv")
+    assert d["deposited"][-1] == 3000 and 0.05 < d["fraction_remaining"][-1] < 0.6
+    r = rf("compare", str(case))
+    c = read_csv(case / "compare.csv")
+    z = np.abs(c["z"])
+    print(f"np {np_}: {r.stdout.splitlines()[1]} over {z.size} rows")
+    if np_ == 1:
+        assert "face-by-face" in r.stdout
+        assert z.max() < 4.0
+    r = rf("compare", str(case), "--area-mean", "--no-rnr", "--out", str(case / "area.csv"),
+           "--plot", str(case / "area.png"))
+    rf("render", str(case))
+    assert (case / "deposit.png").stat().st_size > 10000
+
+
+@pytest.mark.foam
+@needs_examples
+@pytest.mark.parametrize("np_", [1, 2])
+def test_Goldschmidt_attach_adds_to_the_existing_cloud(tmp_path, np_):
+    """Stock DPMFoam Goldschmidt (colliding cloud, U.air): attach adds to its cloud (localInteraction's e, mu
+    kept on the other walls); spin-up with the cloud switched off; a few steps only (24770 colliding parcels)."""
+    ensure_built()
+    case = stock(GOLD, tmp_path / f"gold{np_}")
+    rf("attach", str(case), "--patches", "walls", "--monolayer", "500")
+    cp = (case / "constant/kinematicCloudProperties").read_text()
+    assert "top { type rebound; e 0.97; mu 0.09; }" in cp and "walls { type deposit; }" in cp
+    assert "patchInteractionModel wallDeposition;" in cp and "rho0            2526;" in cp
+    rf("ramp", str(case), "--patch", "bottom", "--start", "0.5", "--end", "3", "--duration", "0.0002",
+       "--hold", "0.0001", "--writes", "1")
+    if np_ > 1:
+        _no_face_history(case)
+    before = (case / "constant/kinematicCloudProperties").read_bytes()
+    rf("run", str(case), "--np", str(np_))
+    assert (case / "constant/kinematicCloudProperties").read_bytes() == before  # solution/active restored
+    rf("collect", str(case))
+    _check_spin_up(case, 0.0001, "log.spinUp.DPMFoam")
+    d = read_csv(case / "resuspension.csv")
+    assert d["deposited"][0] >= 500 and np.all(d["remaining"] + d["released"] == d["deposited"])
+    rf("compare", str(case), "--no-rnr")
+    rf("render", str(case))
+    assert (case / "deposit.png").is_file()
+
+
+@pytest.mark.foam
+@needs_examples
+@pytest.mark.xfail(strict=True, reason=FACE_HISTORY_PARALLEL_BUG)
+def test_face_history_on_2_ranks(tmp_path):
+    ensure_built()
+    case = stock(PITZ, tmp_path / "pitzDailyFH")
+    rf("attach", str(case), "--patches", "lowerWall", "--monolayer", "1000", "--region", "0,0.2,-1,1")
+    rf("ramp", str(case), "--start", "1", "--end", "10", "--duration", "0.002", "--writes", "1")
+    rf("run", str(case), "--np", "2")
