@@ -188,3 +188,63 @@ def test_face_history_on_2_ranks(tmp_path):
     rf("attach", str(case), "--patches", "lowerWall", "--monolayer", "1000", "--region", "0,0.2,-1,1")
     rf("ramp", str(case), "--start", "1", "--end", "10", "--duration", "0.002", "--writes", "1")
     rf("run", str(case), "--np", "2")
+
+
+@pytest.mark.foam
+def test_allrun_keeps_tracked_files_unchanged(tmp_path):
+    """A case of a git work tree runs on a scratch copy (scripts/allrun-scratch.sh): git status stays clean."""
+    ensure_built()
+    repo = tmp_path / "repo"
+    (repo / "scripts").mkdir(parents=True)
+    shutil.copy2(ROOT / "scripts" / "allrun-scratch.sh", repo / "scripts")
+    shutil.copytree(ROOT / "cases" / "laminarCouette", repo / "cases" / "laminarCouette",
+                    ignore=shutil.ignore_patterns("run", "processor*", "postProcessing", "log.*", "polyMesh",
+                                                  "[1-9]*", "0.*"))
+    (repo / ".gitignore").write_text("cases/*/run/\n")
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@t", "-C", str(repo)]
+    subprocess.run(git + ["init", "-q"], check=True)
+    subprocess.run(git + ["add", "-A"], check=True)
+    subprocess.run(git + ["commit", "-qm", "x"], check=True)
+    proc = foam(f"RESUSFOAM_ROOT={ROOT} ./Allrun --quick", repo / "cases" / "laminarCouette")
+    assert "scratch copy" in proc.stdout
+    assert (repo / "cases/laminarCouette/run/resuspension.csv").is_file()
+    st = subprocess.run(git + ["status", "--porcelain"], capture_output=True, text=True, check=True).stdout
+    assert st == "", st
+
+
+def test_custom_regexp_parses_with_pyfoam_and_matches_the_log_line(tmp_path):
+    """The shipped customRegexp is read by PyFoam's own parser and its expressions match the library's line."""
+    import re
+
+    from PyFoam.LogAnalysis.LogLineAnalyzer import LogLineAnalyzer
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+
+    line = ("    resuspension floor: u* = 0.123 m/s, remaining 9512/10000 (0.9512), released 488 (rolling 488, "
+            "sliding 0, pulloff 0), model time 0.1 s")
+    for case in ("laminarCouette", "channelRANS", "channelLES"):
+        d = ParsedParameterFile(str(ROOT / "cases" / case / "customRegexp"), noHeader=True)
+        assert len(d) == 2 and all("expr" in d[k] and "titles" in d[k] for k in d)
+        if case != "channelRANS":
+            continue
+        # PyFoam's own substitution of %f%, as its RegExpLineAnalyzer does
+        exprs = [str(d[k]["expr"]).strip('"').replace("%f%", LogLineAnalyzer.floatRegExp) for k in d]
+        got = [re.search(e, line) for e in exprs]
+        assert got[0] and float(got[0].group(1)) == 0.123
+        assert got[1] and float(got[1].group(1)) == 0.9512
+
+
+def test_progress_bar_on_a_terminal_and_plain_lines_otherwise(capsys):
+    from resusfoam.foam.monitor import Progress
+
+    lines = ["Time = 0.5", "    resuspension floor: u* = 0.2 m/s, remaining 90/100 (0.9), released 10 (rolling "
+             "10, sliding 0, pulloff 0)", "Time = 1"]
+    p = Progress(0.0, 2.0, "pimpleFoam", tty=True)
+    p.feed(lines)
+    p.done()
+    err = capsys.readouterr().err
+    assert "\r" in err and "50.0%" in err and "remaining 0.9000" in err and "u* 0.2 m/s" in err and "ETA" in err
+    p = Progress(0.0, 2.0, "pimpleFoam", tty=False)
+    p.feed(lines[:2])
+    p.feed(lines[2:])
+    err = capsys.readouterr().err
+    assert "\r" not in err and err.count("\n") == 2 and "(50 %)" in err and "remaining 0.9000" in err
