@@ -149,6 +149,13 @@ def test_pitzDaily_attach_ramp_run_collect_compare_render(tmp_path, np_):
            "--plot", str(case / "area.png"))
     rf("render", str(case))
     assert (case / "deposit.png").stat().st_size > 10000
+    if np_ == 1:  # PyFoam's plot watcher reads the customRegexp written by attach
+        pw = Path(sys.executable).with_name("pyFoamPlotWatcher.py")
+        subprocess.run([str(pw), "--hardcopy", "--implementation=matplotlib", "--no-default",
+                        "--solver-not-running-anymore", "--silent", "log.pimpleFoam"], cwd=case, check=True,
+                       capture_output=True, timeout=300)
+        assert (case / "resuspension_lowerWall_fraction.png").is_file()
+        assert (case / "resuspension_lowerWall_uTau.png").is_file()
 
 
 @pytest.mark.foam

@@ -84,6 +84,9 @@ def check_library(case: str | Path, cloud: str = CLOUD_NAME) -> Path:
     if LIBRARY not in libs:
         raise InputError("CASE", f"{p}: libresusFoam is not configured: add  libs (\"{LIBRARY}\");  to "
                                  "system/controlDict (see docs/cases.md)")
+    from .attach import check_not_mppic
+
+    check_not_mppic(p)
     cp = cloud_properties_path(p, cloud)
     if not cp.is_file():
         raise InputError("CASE", f"{p}: no constant/{cloud}Properties (the cloud of pimpleKinematicParcelFoam)")

@@ -82,6 +82,16 @@ def read_csv(path: str | Path, option: str = "CASE") -> dict[str, np.ndarray]:
                             finite_columns=("time", "u_tau", "fraction_remaining", "deposited"))
 
 
+def _collect_if_stale(case: Path, m) -> None:
+    """``resusfoam collect`` first when resuspension.csv is missing or older than the library's series."""
+    from .collect import collect_case
+
+    out = case / "resuspension.csv"
+    dats = list((case / "postProcessing" / "lagrangian").glob(f"*/{m.name}/*/{m.deposit_patch}.dat"))
+    if dats and (not out.exists() or max(d.stat().st_mtime for d in dats) > out.stat().st_mtime):
+        collect_case(case, patch=m.deposit_patch)
+
+
 def pick_model(case: Path, patch: str | None, model: str | None = None) -> fc.ResuspensionModel:
     ms = fc.models(case)
     if model:
@@ -116,6 +126,8 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
         if int(particles) < 1:
             raise InputError("--particles", f"must be >= 1, got {particles!r}")
         check_size("--particles", int(particles), KMC_BYTES_PER_PARTICLE, "particles")
+    if csv is None:
+        _collect_if_stale(case, m)
     data = read_csv(csv or case / "resuspension.csv", "--csv" if csv else "CASE")
     t, u, f = data["time"], data["u_tau"], data["fraction_remaining"]
     n_cfd = int(round(float(data["deposited"][-1]))) if "deposited" in data else 0

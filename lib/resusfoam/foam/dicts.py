@@ -96,7 +96,8 @@ def parse(raw: str, where: str = "value") -> Any:
 
 def _value(v: Any, where: str) -> Any:
     if isinstance(v, Raw):
-        return parse(v, where)
+        parse(v, where)  # checked here, written as given (foamlib drops e.g. the 'uniform' of a field value)
+        return v
     if isinstance(v, Mapping):
         return {k: _value(x, where) for k, x in v.items()}
     return v
@@ -114,6 +115,14 @@ def _equal(a: Any, b: Any) -> bool:
                                    np.asarray(b, dtype=object if isinstance(b, tuple) else None)))
     except Exception:
         return False
+
+
+def _parsed(v: Any) -> Any:
+    if isinstance(v, Raw):
+        return parse(v)
+    if isinstance(v, Mapping):
+        return {k: _parsed(x) for k, x in v.items()}
+    return v
 
 
 def _flatten(f, k: tuple[str, ...], v: Any) -> list[tuple[tuple[str, ...], Any]]:
@@ -203,7 +212,7 @@ def _replace_value(f, k: tuple[str, ...], v: Any) -> bool:
     old = f[k]
     if hasattr(old, "as_dict"):
         return False
-    if _equal(old, v):
+    if _equal(old, parse(v) if isinstance(v, Raw) else v):
         return True  # same value: the file is left as it is (idempotent edits, the user's spelling kept)
     start, end = parsed.entry_location(k)
     seg = bytes(parsed.contents[start:end]).decode()
@@ -256,7 +265,7 @@ def set_entries(path: str | Path, items: Iterable[tuple[str | tuple[str, ...], A
                         f[k[:i]] = {}
                 if isinstance(v, float):
                     v = parse(f"{v:.10g}")
-                f[k] = v
+                f[k] = _parsed(v)
     except InputError:
         raise
     except Exception as exc:

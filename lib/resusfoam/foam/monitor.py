@@ -9,7 +9,7 @@ The solver log is read with PyFoam's :class:`~PyFoam.LogAnalysis.FoamLogAnalyzer
 :class:`Progress` draws, on a terminal, one updating line (simulated time, % of endTime, ETA, fraction
 remaining, u*) and prints plain lines (every 10 %) otherwise.
 
-:func:`custom_regexp` writes the PyFoam ``customRegexp`` of a case, so that ``pyFoamPlotWatcher.py log.<solver>``
+:func:`custom_regexp` writes the PyFoam ``customRegexp`` of a case, so that ``pyFoamPlotWatcher.py log.<solver>`` (run in the case)
 plots u* and the fraction remaining live next to the residuals.
 """
 from __future__ import annotations
@@ -126,7 +126,7 @@ class Progress:
 
 def custom_regexp(models: list[tuple[str, list[str]]]) -> str:
     """PyFoam customRegexp text for the (model name, patches) of a case: one u* plot, one fraction plot."""
-    out = ["// PyFoam customRegexp (written by resusfoam): pyFoamPlotWatcher.py --with-custom log.<solver>",
+    out = ["// PyFoam customRegexp (written by resusfoam): `pyFoamPlotWatcher.py log.<solver>` in the case reads it",
            "// plots the wallResuspension step line: u* [m/s] and the fraction remaining [-] of each deposit patch", ""]
     for name, patches in models:
         for p in patches:
