@@ -12,4 +12,8 @@ cd "$ROOT/cases/$CASE"
 [ ! -x ./Allclean ] || ./Allclean
 echo "[run-tutorial] cases/$CASE: ./Allrun $*"
 time ./Allrun "$@"
-for f in resuspension.csv resuspension.png; do [ -f "$f" ] && echo "[run-tutorial] wrote cases/$CASE/$f"; done
+# a case of the repository runs on its scratch copy ./run (scripts/allrun-scratch.sh): tracked files stay unchanged
+out=.; [ -d run ] && out=run
+for f in resuspension.csv resuspension.png deposit.png; do
+    [ -f "$out/$f" ] && echo "[run-tutorial] wrote cases/$CASE/${out#.}${out:+/}$f" | sed 's|//|/|'  || true
+done

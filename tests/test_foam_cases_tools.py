@@ -17,11 +17,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _copy(name: str, dst: Path) -> Path:
-    src = ROOT / "cases" / name
-    dst.mkdir(parents=True)
-    for sub in ("0", "constant", "system"):
-        shutil.copytree(src / sub, dst / sub, ignore=shutil.ignore_patterns("polyMesh", "lagrangian", "uniform"))
-    return dst
+    from resusfoam.foam.case import clone_case
+
+    return clone_case(ROOT / "cases" / name, dst)
 
 
 def _changed(old: str, new: str) -> list[str]:

@@ -242,3 +242,27 @@ def time_dirs(case: str | Path, parallel: bool = False) -> list[tuple[float, Pat
     sd = SolutionDirectory(str(case), archive=None, paraviewLink=False, parallel=parallel)
     base = case / "processor0" if parallel else case
     return sorted((float(t), base / t) for t in sd.getTimes())
+
+
+#: what a clone of a case takes (inputs only: no mesh, no run output)
+CLONE_DIRS = ("0", "0.orig", "constant", "system", "initial")
+CLONE_IGNORE = ("polyMesh", "uniform", "lagrangian")
+
+
+def clone_case(src: str | Path, dst: str | Path, *, scripts: bool = False) -> Path:
+    """Copy the inputs of case ``src`` (0/, constant/, system/, initial/; not the mesh, the times or the output)
+    to ``dst`` (replaced if it exists); ``scripts`` also copies Allrun, Allclean, *.py and customRegexp."""
+    import shutil
+
+    src, dst = Path(src), Path(dst)
+    if dst.exists():
+        shutil.rmtree(dst)
+    dst.mkdir(parents=True)
+    for sub in CLONE_DIRS:
+        if (src / sub).is_dir():
+            shutil.copytree(src / sub, dst / sub, ignore=shutil.ignore_patterns(*CLONE_IGNORE))
+    if scripts:
+        for f in src.iterdir():
+            if f.is_file() and (f.name in ("Allrun", "Allclean", "customRegexp") or f.suffix == ".py"):
+                shutil.copy2(f, dst / f.name)
+    return dst
