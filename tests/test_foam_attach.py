@@ -98,17 +98,6 @@ def test_attach_refuses_mppic(tmp_path, capsys):
     assert "MPPIC clouds are not supported" in err and "basicKinematicCollidingCloud" in err and "hangs" in err
 
 
-#: C++ bug (WallResuspension::writeFaceHistory, not this branch's code): `first = historyFiles_.empty()` stays
-#: true on the non-master ranks (only the master sizes historyFiles_), so from the second history row on they
-#: gather the face centres/areas/counts again while the master does not: MPI_ERR_TRUNCATE in MPI_Waitall
-#: (pitzDaily) or a hang (Goldschmidt) on 2 ranks. Until it is fixed the 2-rank runs below switch it off.
-FACE_HISTORY_PARALLEL_BUG = "writeFaceHistory: 'first' is per-rank (historyFiles_ sized on the master only)"
-
-
-def _no_face_history(case: Path) -> None:
-    rf("set", str(case), "constant/kinematicCloudProperties:cloudFunctions/resuspension/faceHistoryInterval=0")
-
-
 def _check_spin_up(case: Path, hold: float, spin_log: str) -> None:
     log = (case / spin_log).read_text()
     assert "-noFunctionObjects" in log or "wallResuspension" not in log
@@ -128,8 +117,6 @@ def test_pitzDaily_attach_ramp_run_collect_compare_render(tmp_path, np_):
     case = stock(PITZ, tmp_path / f"pitzDaily{np_}")
     rf("attach", str(case), "--patches", "lowerWall", "--monolayer", "3000", "--region", "0,0.2,-1,1")
     rf("ramp", str(case), "--start", "1", "--end", "10", "--duration", "0.05", "--hold", "0.01", "--writes", "5")
-    if np_ > 1:
-        _no_face_history(case)
     before = (case / "system/controlDict").read_bytes()
     rf("run", str(case), "--np", str(np_))
     assert (case / "system/controlDict").read_bytes() == before  # spin-up edits restored
@@ -142,9 +129,8 @@ def test_pitzDaily_attach_ramp_run_collect_compare_render(tmp_path, np_):
     c = read_csv(case / "compare.csv")
     z = np.abs(c["z"])
     print(f"np {np_}: {r.stdout.splitlines()[1]} over {z.size} rows")
-    if np_ == 1:
-        assert "face-by-face" in r.stdout
-        assert z.max() < 4.0
+    assert "face-by-face" in r.stdout
+    assert z.max() < 4.0
     r = rf("compare", str(case), "--area-mean", "--no-rnr", "--out", str(case / "area.csv"),
            "--plot", str(case / "area.png"))
     rf("render", str(case))
@@ -172,8 +158,6 @@ def test_Goldschmidt_attach_adds_to_the_existing_cloud(tmp_path, np_):
     assert "patchInteractionModel wallDeposition;" in cp and "rho0            2526;" in cp
     rf("ramp", str(case), "--patch", "bottom", "--start", "0.5", "--end", "3", "--duration", "0.0002",
        "--hold", "0.0001", "--writes", "1")
-    if np_ > 1:
-        _no_face_history(case)
     before = (case / "constant/kinematicCloudProperties").read_bytes()
     rf("run", str(case), "--np", str(np_))
     assert (case / "constant/kinematicCloudProperties").read_bytes() == before  # solution/active restored
@@ -184,17 +168,6 @@ def test_Goldschmidt_attach_adds_to_the_existing_cloud(tmp_path, np_):
     rf("compare", str(case), "--no-rnr")
     rf("render", str(case))
     assert (case / "deposit.png").is_file()
-
-
-@pytest.mark.foam
-@needs_examples
-@pytest.mark.xfail(strict=True, reason=FACE_HISTORY_PARALLEL_BUG)
-def test_face_history_on_2_ranks(tmp_path):
-    ensure_built()
-    case = stock(PITZ, tmp_path / "pitzDailyFH")
-    rf("attach", str(case), "--patches", "lowerWall", "--monolayer", "1000", "--region", "0,0.2,-1,1")
-    rf("ramp", str(case), "--start", "1", "--end", "10", "--duration", "0.002", "--writes", "1")
-    rf("run", str(case), "--np", "2")
 
 
 @pytest.mark.foam

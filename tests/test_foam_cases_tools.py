@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _copy(name: str, dst: Path) -> Path:
-    from resusfoam.foam.case import clone_case
+    from resusfoam.foam.clone import clone_case
 
     return clone_case(ROOT / "cases" / name, dst)
 

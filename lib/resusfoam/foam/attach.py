@@ -388,6 +388,12 @@ def _model_entry(case: Path, cd: Path, patches: list[str], mat, params, n_mono: 
                 continue
             if k.keyword == "frequency" and kmc.get("frequency_model") == "burst":
                 continue
+            if k.keyword == "burstCoefficient" and kmc.get("frequency_model") != "burst":
+                continue
+            if k.keyword == "aeroCorrelationTime" and kmc.get("aero_noise") != "lognormal":
+                continue
+            if v is None:
+                continue
             out[k.keyword] = float(f"{v:.10g}") if isinstance(v, float) else v
         else:
             out[k.keyword] = k.default

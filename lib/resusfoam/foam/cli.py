@@ -1,5 +1,5 @@
 """CLI sub-commands for OpenFOAM cases: ``collect``, ``ramp``, ``run``, ``compare``, ``study``, ``render``,
-``export`` (thin: parse, call the API in this sub-package, print)."""
+``export``, ``wallstats`` (thin: parse, call the API in this sub-package, print)."""
 from __future__ import annotations
 
 import argparse
@@ -151,11 +151,11 @@ def _compare(args: argparse.Namespace) -> int:
 
 
 def _study(args: argparse.Namespace) -> int:
-    from ..study import run_study
+    from .study import run_study
 
     check_output("--out", args.out, directory=True)
     res = run_study(args.spec, jobs=args.jobs, retry_failed=args.retry_failed, progress=not args.quiet,
-                    out=args.out)
+                    out=args.out, executor=args.executor)
     print(f"study {res.directory}: {res.done} done, {res.failed} failed, {res.skipped} already done; "
           f"results {res.csv}")
     return 0 if res.failed == 0 else 1
@@ -177,6 +177,18 @@ def _export(args: argparse.Namespace) -> int:
     paths = export_case(args.case, times=args.time, formats=args.format, out_dir=args.out, patch=args.patch)
     for p in paths:
         print(f"wrote {p}")
+    return 0
+
+
+def _wallstats(args: argparse.Namespace) -> int:
+    from .wallstats import summary, wallstats_case
+
+    plot_output("--plot", args.plot)
+    check_output("--snippet", args.snippet)
+    ws, png, txt = wallstats_case(_case(args), patch=args.patch, start=args.start, normalise=args.normalise,
+                                  plot=args.plot, snippet_out=args.snippet)
+    print(summary(ws))
+    print(f"wrote {png}, {txt}")
     return 0
 
 
@@ -295,7 +307,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "study", formatter_class=fmt,
         help="scripted ramp study from a TOML (or YAML) spec: cloned cases, parallel runs, resumable",
         description="Run every point of the spec's grid/list as a clone of the base case (see "
-        "resusfoam.study and cases/study-example/study.toml for the keys). Points run in parallel up to "
+        "resusfoam.foam.study and cases/study-example/study.toml for the keys). Points run in parallel up to "
         "--jobs; finished points are never redone; an interrupted study resumes where it stopped; a failed "
         "point is recorded (status, error) and the others go on. Results: <study dir>/results.csv "
         "(u* at 10/50/90 %% removal, CFD and 0D KMC, per point) and summary plots.")
@@ -304,6 +316,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="points run at once (default: the spec's 'jobs', else cores // ranks per point)")
     p.add_argument("--out", default=None, help="study directory (default: the spec's 'directory')")
     p.add_argument("--retry-failed", action="store_true", help="run points recorded as failed again")
+    p.add_argument("--executor", choices=("local", "slurm"), default=None,
+                   help="where the points run: here, or one Slurm batch job per point with its MPI ranks "
+                   "through srun (default: the spec's 'executor', else local; see docs/slurm.md)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_study)
 
@@ -333,3 +348,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--patch", default=None, help="deposit patch (default: the first wallResuspension patch)")
     p.add_argument("--out", default=None, help="output directory (default: CASE/export)")
     p.set_defaults(func=_export)
+
+    p = sub.add_parser(
+        "wallstats", formatter_class=fmt,
+        help="wall-shear statistics of the per-face u*(t) history (faceHistoryInterval): moments, log-normal "
+             "fit, autocorrelation, strong sweeps, DNS comparison, wallResuspension snippet",
+        description="Read postProcessing/lagrangian/<cloud>/<model>/<startTime>/<patch>_{faces,uTau}.dat "
+        "(written with faceHistoryInterval > 0; restarts merged) and compute, for tau_w = rho u*^2: mean u*, "
+        "rms/mean, skewness, flatness, a log-normal fit, the autocorrelation and its integral time in wall "
+        "units, the rate of strong sweeps (tau_w > mean + 1 sigma) and their spread over faces; compare with "
+        "DNS at Re_tau~180; write a plot and a wallResuspension snippet (aeroNoise lognormal, aeroCv, "
+        "aeroCorrelationTime, frequencyModel burst, burstCoefficient). See resusfoam.foam.wallstats.")
+    p.add_argument("case", metavar="CASE", help="OpenFOAM case directory (run with faceHistoryInterval > 0)")
+    p.add_argument("--patch", default=None, help="deposit patch (default: the first with a history)")
+    p.add_argument("--start", type=float, default=None, metavar="T",
+                   help="ignore samples before T [s] (spin-up)")
+    p.add_argument("--normalise", choices=("time", "area"), default="time",
+                   help="tau_w over its mean over faces and times (steady flow), or over the instantaneous "
+                        "area mean (a ramp)")
+    p.add_argument("--plot", default=None, help="PNG (default: CASE/wallstats_<patch>.png)")
+    p.add_argument("--snippet", default=None, help="snippet file (default: CASE/wallstats_<patch>.snippet)")
+    p.set_defaults(func=_wallstats)

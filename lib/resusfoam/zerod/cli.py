@@ -117,11 +117,20 @@ def _add_kmc_model(p: argparse.ArgumentParser, lift_default: str = "none") -> No
                         "lift (default: %(default)s)")
     g.add_argument("--aero-noise", choices=AERO_NOISE, default="quenched",
                    help="quenched: X drawn once per particle; annealed: rate averaged over X at each instant "
-                        "(fixed 121-point quadrature); none: X = 1 (default: %(default)s)")
+                        "(fixed 121-point quadrature); none: X = 1; lognormal: X(t) = exp(sigma*Y - sigma^2/2), "
+                        "sigma^2 = ln(1+cv^2), Y an Ornstein-Uhlenbeck process of unit variance and correlation "
+                        "time --aero-correlation-time, updated exactly per step (docs/noise.md) "
+                        "(default: %(default)s)")
+    g.add_argument("--aero-correlation-time", type=float, default=None, metavar="TAU",
+                   help="correlation time tau [s] of --aero-noise lognormal (required with it; 0 = annealed "
+                        "limit; a very large value = quenched limit). `resusfoam wallstats` measures it")
     g.add_argument("--frequency", type=float, default=DEFAULT_FREQUENCY, metavar="HZ",
                    help="constant frequency factor k of eq. 6 [Hz] (default: %(default)s; the review gives no value)")
     g.add_argument("--frequency-model", choices=("constant", "burst"), default="constant",
-                   help="constant: k = --frequency; burst: k = 0.00658*u*^2/nu, Reeks & Hall (default: %(default)s)")
+                   help="constant: k = --frequency; burst: k = c*u*^2/nu, c = --burst-coefficient (default: %(default)s)")
+    g.add_argument("--burst-coefficient", type=float, default=physics.BURST_FREQUENCY_COEFFICIENT, metavar="C",
+                   help="c of --frequency-model burst [-]: 0.00658 is Reeks & Hall's; `resusfoam wallstats` measures "
+                        "it from an LES (strong-sweep rate in wall units) (default: %(default)s)")
     g.add_argument("--mechanism", choices=physics.MECHANISMS, default="rolling",
                    help="rolling (eq. 6), sliding (eq. 4), pulloff (eq. 5), or all (rates add; each release records "
                         "its mechanism) (default: %(default)s)")
@@ -220,9 +229,11 @@ def _kmc_params(args: argparse.Namespace) -> KmcParams:
         aero_noise=args.aero_noise,
         frequency=args.frequency,
         frequency_model=args.frequency_model,
+        burst_coefficient=args.burst_coefficient,
         mechanism=args.mechanism,
         lift=args.lift,
         friction_coefficient=args.friction_coefficient,
+        aero_correlation_time=getattr(args, "aero_correlation_time", None),
     )
 
 
@@ -374,7 +385,7 @@ def _title(material: Material, mechanism: str) -> str:
 
 
 def _kmc_note(p: KmcParams) -> str:
-    k = "k = 0.00658 u*^2/nu" if p.frequency_model == "burst" else f"k = {p.frequency:g} Hz"
+    k = f"k = {p.burst_coefficient:g} u*^2/nu" if p.frequency_model == "burst" else f"k = {p.frequency:g} Hz"
     return f"{k}, sigma_lnFa {p.adhesion_spread:g}, aero cv {p.aero_cv:g} ({p.aero_noise}), lift {p.lift}"
 
 
