@@ -355,3 +355,17 @@ def test_burst_coefficient_sets_the_burst_frequency():
     np.testing.assert_allclose(double.frequency(u), 2 * default.frequency(u), rtol=1e-14)
     with pytest.raises(ValueError, match="burst-coefficient"):
         KmcParams(frequency_model="burst", burst_coefficient=0.0)
+
+
+def test_exact_sampler_with_a_single_leaving_particle():
+    """One particle that leaves (the level table spans one value): no division by zero (compare face by face
+    runs the KMC per deposit face, with few particles on some faces)."""
+    import numpy as np
+
+    from resusfoam.materials import get_material
+    from resusfoam.zerod.drive import Drive
+    from resusfoam.zerod.kmc import KmcParams, run_kmc
+
+    d = Drive.from_arrays(np.array([0.0, 1.0]), np.array([1.0, 1.0]))
+    r = run_kmc(d, get_material("glass72"), KmcParams(), particles=1, seed=0, output_times=np.array([0.5, 1.0]))
+    assert r.fraction_remaining[-1] == 0.0

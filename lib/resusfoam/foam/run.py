@@ -237,7 +237,12 @@ def find_spin_up(case: Path) -> float:
 
 
 def _n_processors(case: Path) -> int:
-    return len([d for d in case.glob("processor*") if d.is_dir()])
+    """processor* directories of the case (PyFoam's SolutionDirectory)."""
+    from PyFoam.RunDictionary.SolutionDirectory import SolutionDirectory
+
+    if not (case / "processor0").is_dir():
+        return 0  # nrProcs() says 1 for an undecomposed case
+    return SolutionDirectory(str(case), archive=None, paraviewLink=False).nrProcs()
 
 
 def _set_decomposition(case: Path, n: int) -> None:

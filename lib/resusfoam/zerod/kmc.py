@@ -546,7 +546,7 @@ def _locate(
     """
     nq, nt = lnh.shape
     t_lo, t_hi = float(target.min()), float(target.max())
-    nl = max(2, int(math.ceil((t_hi - t_lo) * _LEVELS_PER_UNIT)) + 2)
+    nl = max(3, int(math.ceil((t_hi - t_lo) * _LEVELS_PER_UNIT)) + 2)  # 3: one leaving particle, t_hi == t_lo
     step = max(t_hi - t_lo, 1e-12) / (nl - 2)
     levels = t_lo + step * np.arange(nl)
     cross = np.empty((nq, nl), dtype=np.int64)
