@@ -136,16 +136,15 @@ def test_carrier_density_follows_the_route(tmp_path):
 
     case = _copy("channelRANS", tmp_path / "c")
     tp = case / "constant" / "transportProperties"
+    head = tp.read_text().split("rhoInf")[0]
+    tp.write_text(head + "rhoInf 1.2;\nrho 1.25;\nnu 1.5e-05;\n")
     assert route(case) == "solver" and carrier_density(case) == pytest.approx(1.2)
-    text = tp.read_text()
-    tp.write_text(text.replace("rhoInf", "rho   ").replace("1.2;", "1.25;"))
-    assert carrier_density(case) == pytest.approx(1.25)  # fall-back when the route's key is absent
     dicts.set_entries(case / "system" / "controlDict", [("functions/cloud", {
         "type": "icoUncoupledKinematicCloud", "kinematicCloud": "kinematicCloud"})])
     assert route(case) == "function-object" and carrier_density(case) == pytest.approx(1.25)
-    tp.write_text(text + "\nrho 1.3;\n")
-    assert carrier_density(case) == pytest.approx(1.3)
-    tp.write_text(text + "\ncontinuousPhase air;\nrho.air 1.4;\n")
+    tp.write_text(head + "rhoInf 1.3;\nnu 1.5e-05;\n")
+    assert carrier_density(case) == pytest.approx(1.3)  # fall-back when the route's key is absent
+    tp.write_text(head + "continuousPhase air;\nrho.air 1.4;\nnu 1.5e-05;\n")
     assert carrier_density(case) == pytest.approx(1.4)
 
 
