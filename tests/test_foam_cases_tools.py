@@ -137,14 +137,14 @@ def test_carrier_density_follows_the_route(tmp_path):
     case = _copy("channelRANS", tmp_path / "c")
     tp = case / "constant" / "transportProperties"
     head = tp.read_text().split("rhoInf")[0]
-    tp.write_text(head + "rhoInf 1.2;\nrho 1.25;\nnu 1.5e-05;\n")
+    tp.write_text(head + "rhoInf 1.2;\nrho 1.25;\n")
     assert route(case) == "solver" and carrier_density(case) == pytest.approx(1.2)
     dicts.set_entries(case / "system" / "controlDict", [("functions/cloud", {
         "type": "icoUncoupledKinematicCloud", "kinematicCloud": "kinematicCloud"})])
     assert route(case) == "function-object" and carrier_density(case) == pytest.approx(1.25)
-    tp.write_text(head + "rhoInf 1.3;\nnu 1.5e-05;\n")
+    tp.write_text(head + "rhoInf 1.3;\n")
     assert carrier_density(case) == pytest.approx(1.3)  # fall-back when the route's key is absent
-    tp.write_text(head + "continuousPhase air;\nrho.air 1.4;\nnu 1.5e-05;\n")
+    tp.write_text(head + "continuousPhase air;\nrho.air 1.4;\n")
     assert carrier_density(case) == pytest.approx(1.4)
 
 
