@@ -269,10 +269,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "run", formatter_class=fmt,
         help="mesh if needed, spin up, decompose and run a case serial or with MPI, with a progress bar",
-        description="blockMesh (if no constant/polyMesh), decomposePar (with --np > 1), pimpleFoam spin-up "
-        "to the end of the ramp's hold (if any), then the case's application to endTime (startFrom latestTime: "
-        "a second call continues), reconstructPar in parallel. Logs: CASE/log.<step>. A failing step prints "
-        "the log's last lines and exits with status 1.")
+        description="blockMesh (if no constant/polyMesh), decomposePar (with --np > 1), a spin-up of the flow "
+        "without the cloud to the end of the ramp's hold (if any; pimpleFoam -noFunctionObjects, or the case's "
+        "solver with solution/active false; the end of the hold is written), then the case's application to "
+        "endTime (startFrom latestTime: a second call continues), reconstructPar in parallel. Progress through "
+        "PyFoam's log analyzers: a bar on a terminal (time, % of endTime, ETA, fraction remaining, u*), plain lines "
+        "otherwise. Logs: CASE/log.<step>. A failing step prints the log's last lines and exits with status 1. "
+        "MPPIC clouds are refused (not supported).")
     p.add_argument("case", metavar="CASE", help="OpenFOAM case directory using libresusFoam")
     p.add_argument("--np", type=int, default=1, help="MPI ranks (1: serial)")
     p.add_argument("--spin-up", type=float, default=None, metavar="T",
