@@ -228,3 +228,27 @@ def test_progress_bar_on_a_terminal_and_plain_lines_otherwise(capsys):
     p.feed(lines[2:])
     err = capsys.readouterr().err
     assert "\r" not in err and err.count("\n") == 2 and "(50 %)" in err and "remaining 0.9000" in err
+
+
+@needs_examples
+def test_attach_with_a_calibration_writes_its_parameters(tmp_path):
+    """--calibration FIT.toml (resusfoam calibrate): the case's entry maps back to the fitted particle and KMC."""
+    from resusfoam.calibrate.record import kmc_inputs, read_fit
+    from resusfoam.foam.case import kmc_params, material, models
+
+    fit = tmp_path / "FIT.toml"
+    runs = [ROOT / f"data/reeks-hall-2001/rh2001_alumina20_run{r}.csv" for r in (7, 8)]
+    assert main(["calibrate", *map(str, runs), "--model", "kmc", "--radius", "10e-6", "--density", "3950",
+                 "--work-of-adhesion", "0.56", "--composite-modulus", "1.4e11", "--fluid-density", "1.92",
+                 "--kinematic-viscosity", "1.96e-5", "--protocol", "steps", "--hold", "1",
+                 "--fit", "roughness-factor", "--fix", "frequency=95", "--out", str(fit)]) == 0
+    case = stock(PITZ, tmp_path / "pitzDaily", mesh=False)
+    assert main(["attach", str(case), "--patches", "lowerWall", "--calibration", str(fit)]) == 0
+    mat, _fluid, params = kmc_inputs(read_fit(fit))
+    m = models(case)[0]
+    got = material(case, m)
+    assert got.roughness_factor == pytest.approx(mat.roughness_factor, rel=1e-9)
+    assert got.radius == pytest.approx(mat.radius) and got.density == pytest.approx(mat.density)
+    assert kmc_params(m) == params
+    assert main(["attach", str(case), "--patches", "lowerWall", "--calibration", str(fit),
+                 "--material", "glass72"]) == 2
