@@ -36,13 +36,44 @@ def _ramp(args: argparse.Namespace) -> int:
     direction = tuple(args.direction) if args.direction else None
     r = apply_ramp(args.case, args.start, args.end, args.duration, patch=args.patch, hold=args.hold,
                    writes=args.writes, direction=direction)
-    print(f"{args.case}: 0/U {args.patch}: {r.table()}; endTime {r.end_time:g} s, "
+    from .case import velocity_file
+
+    vf = velocity_file(Path(args.case))
+    print(f"{args.case}: 0/{vf.name if vf else 'U'} {args.patch}: {r.table()}; endTime {r.end_time:g} s, "
           f"writeInterval {r.duration / args.writes:g} s")
     return 0
 
 
+def _region(text: str | None):
+    if text is None:
+        return None
+    parts = text.split(",")
+    try:
+        v = tuple(float(x) for x in parts)
+    except ValueError:
+        v = ()
+    if len(v) != 4:
+        raise InputError("--region", f"expected xmin,xmax,zmin,zmax (4 numbers), got {text!r}")
+    return v
+
+
+def _attach(args: argparse.Namespace) -> int:
+    from .attach import attach
+
+    coeffs = {k: getattr(args, k) for k in ("contact_radius", "jkr_force", "roughness_factor", "density")
+              if getattr(args, k) is not None}
+    if args.diameter is not None:
+        coeffs["radius"] = 0.5 * args.diameter
+    if args.calibration and (args.material or coeffs):
+        raise InputError("--calibration", "give either --calibration or --material/the coefficients, not both")
+    r = attach(_case(args), args.patches, material=args.material, coefficients=coeffs or None, route=args.route,
+               monolayer=args.monolayer, region=_region(args.region), calibration=args.calibration)
+    print(r.summary())
+    return 0
+
+
 def _set(args: argparse.Namespace) -> int:
-    from .dictedit import edit_file
+    from .dicts import edit_file
 
     case = _case(args)
     for item in args.assignments:
@@ -55,9 +86,32 @@ def _set(args: argparse.Namespace) -> int:
             raise InputError("ASSIGNMENT", f"{item!r}: empty FILE or ENTRY (expected FILE:ENTRY=VALUE, e.g. "
                              "system/controlDict:endTime=5)")
         value = foam_value(f"{file}:{entry}", value)
+        _check_model_keyword(case, file, entry, item)
         edit_file(case / file, [("value", entry, value)], where=file)
         print(f"{case / file}: {entry} {value}")
     return 0
+
+
+def _check_model_keyword(case: Path, file: str, entry: str, item: str) -> None:
+    """An entry under a wallResuspension model must be a keyword of the schema (the library refuses others)."""
+    import difflib
+
+    from . import schema
+    from .case import models
+
+    parts = [p for p in entry.split("/") if p]
+    if not file.strip("/").startswith("constant/") or not file.endswith("CloudProperties") or len(parts) < 3 \
+            or parts[0] != "cloudFunctions":
+        return
+    cloud = Path(file).name[: -len("Properties")]
+    if parts[1] not in {m.name for m in models(case, cloud)}:
+        return
+    key = "/".join(parts[2:])
+    valid = [k.path for k in schema.KEYS] + ["type"]
+    if key not in valid:
+        near = difflib.get_close_matches(key, valid, n=1)
+        raise InputError("ASSIGNMENT", f"{item!r}: {key!r} is not a wallResuspension keyword"
+                         + (f" (did you mean {near[0]!r}?)" if near else f" (valid: {', '.join(valid)})"))
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -90,7 +144,8 @@ def _compare(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise InputError("--seed", f"must be >= 0, got {args.seed}")
     cmp = compare_case(args.case, patch=args.patch, csv=args.csv, model=args.model, particles=args.particles,
-                       seed=args.seed, out_csv=args.out, out_png=args.plot or "default", rnr=not args.no_rnr)
+                       seed=args.seed, out_csv=args.out, out_png=args.plot or "default", rnr=not args.no_rnr,
+                       faces=False if args.area_mean else None)
     print(summary(cmp))
     return 0
 
@@ -107,7 +162,7 @@ def _study(args: argparse.Namespace) -> int:
 
 
 def _render(args: argparse.Namespace) -> int:
-    from ..render import render_deposit
+    from .render import render_deposit
 
     plot_output("--out", args.out)
     path = render_deposit(args.case, times=args.time, field=args.field, out=args.out, patch=args.patch)
@@ -153,6 +208,35 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_collect)
 
     p = sub.add_parser(
+        "attach", formatter_class=fmt,
+        help="make an existing case resuspension-ready (libs, cloud, wallDeposition, wallResuspension, monolayer)",
+        description="Edit CASE in place, idempotently, keeping its formatting: libs (libresusFoam.so) in "
+        "controlDict; the cloud (created with every entry v1912 requires, or completed when the case has one, "
+        "e.g. DPMFoam); wallDeposition for every non-constraint patch (deposit on --patches, rebound on the other "
+        "walls, escape on the other patches); a wallResuspension entry with the material's coefficients and the "
+        "model defaults (or a calibration) and a monolayer; the carrier density the route reads (rho for the "
+        "function object, rhoInf for pimpleKinematicParcelFoam); constant/g if missing; a PyFoam customRegexp. "
+        "Refuses non-wall deposit patches and MPPIC clouds.")
+    p.add_argument("case", metavar="CASE", help="OpenFOAM case directory (meshed, or with a blockMeshDict)")
+    p.add_argument("--patches", nargs="+", required=True, metavar="P", help="wall patches that hold the deposit")
+    p.add_argument("--material", default=None, help="material of resusfoam.materials (default glass72)")
+    p.add_argument("--contact-radius", type=float, default=None, metavar="A0", help="JKR contact radius a0 [m]")
+    p.add_argument("--jkr-force", type=float, default=None, metavar="F", help="JKR pull-off force [N]")
+    p.add_argument("--roughness-factor", type=float, default=None, metavar="FR", help="f_r [-]")
+    p.add_argument("--diameter", type=float, default=None, metavar="D", help="particle diameter [m]")
+    p.add_argument("--density", type=float, default=None, metavar="RHO", help="particle density [kg/m3]")
+    p.add_argument("--route", choices=["function-object", "solver"], default=None,
+                   help="function-object: stock pimpleFoam/pisoFoam + icoUncoupledKinematicCloud; solver: "
+                   "pimpleKinematicParcelFoam (default: function-object for flow solvers, solver for cloud solvers)")
+    p.add_argument("--monolayer", type=int, default=None, metavar="N",
+                   help="parcels of the monolayer laid on the first patch at the first step (0: none; default 10000)")
+    p.add_argument("--region", default=None, metavar="XMIN,XMAX,ZMIN,ZMAX",
+                   help="lay the monolayer only where xmin < x < xmax and zmin < z < zmax [m]")
+    p.add_argument("--calibration", default=None, metavar="FIT.toml",
+                   help="particle and model parameters of `resusfoam calibrate`")
+    p.set_defaults(func=_attach)
+
+    p = sub.add_parser(
         "ramp", formatter_class=fmt,
         help="write a linear inlet-velocity ramp into a case (0/U and controlDict, rest of the files kept)",
         description="Set the inlet patch of CASE/0/U to uniformFixedValue with the table "
@@ -185,10 +269,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "run", formatter_class=fmt,
         help="mesh if needed, spin up, decompose and run a case serial or with MPI, with a progress bar",
-        description="blockMesh (if no constant/polyMesh), decomposePar (with --np > 1), pimpleFoam spin-up "
-        "to the end of the ramp's hold (if any), then the case's application to endTime (startFrom latestTime: "
-        "a second call continues), reconstructPar in parallel. Logs: CASE/log.<step>. A failing step prints "
-        "the log's last lines and exits with status 1.")
+        description="blockMesh (if no constant/polyMesh), decomposePar (with --np > 1), a spin-up of the flow "
+        "without the cloud to the end of the ramp's hold (if any; pimpleFoam -noFunctionObjects, or the case's "
+        "solver with solution/active false; the end of the hold is written), then the case's application to "
+        "endTime (startFrom latestTime: a second call continues), reconstructPar in parallel. Progress through "
+        "PyFoam's log analyzers: a bar on a terminal (time, % of endTime, ETA, fraction remaining, u*), plain lines "
+        "otherwise. Logs: CASE/log.<step>. A failing step prints the log's last lines and exits with status 1. "
+        "MPPIC clouds are refused (not supported).")
     p.add_argument("case", metavar="CASE", help="OpenFOAM case directory using libresusFoam")
     p.add_argument("--np", type=int, default=1, help="MPI ranks (1: serial)")
     p.add_argument("--spin-up", type=float, default=None, metavar="T",
@@ -214,6 +301,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default=None, help="deviation table (default: CASE/compare.csv)")
     p.add_argument("--plot", default=None, help="overlay plot PNG (default: CASE/resuspension.png)")
     p.add_argument("--no-rnr", action="store_true", help="skip Rock'n'Roll")
+    p.add_argument("--area-mean", action="store_true",
+                   help="drive the KMC with the area-mean u* even when the case wrote a face history (default: face by "
+                   "face when CASE/postProcessing has <patch>_uTau.dat, see faceHistoryInterval)")
     p.set_defaults(func=_compare)
 
     p = sub.add_parser(
