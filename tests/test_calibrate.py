@@ -155,3 +155,36 @@ def test_bad_input_is_one_clear_error(case: str, needle: str, tmp_path: Path, ca
     err = capsys.readouterr().err
     assert needle in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "F.toml").exists()
+
+
+def test_set_calibration_writes_the_fit_into_a_case(tmp_path):
+    """`resusfoam set CASE --calibration FIT.toml`: the case's wallResuspension entry then maps back (through the
+    case reader the comparisons use) to exactly the calibrated material and KMC options."""
+    import shutil
+
+    import pytest
+
+    from resusfoam.calibrate.record import kmc_inputs, read_fit
+    from resusfoam.cli import main
+    from resusfoam.foam.case import kmc_params, material, models
+
+    root = Path(__file__).resolve().parents[1]
+    fit = tmp_path / "fit.toml"
+    data = sorted(str(p) for p in (root / "data" / "reeks-hall-2001").glob("*.csv"))
+    assert main(["calibrate", *data, "--model", "kmc", "--radius", "10e-6", "--density", "3950",
+                 "--work-of-adhesion", "0.56", "--composite-modulus", "1.4e11", "--fluid-density", "1.92",
+                 "--kinematic-viscosity", "1.96e-5", "--protocol", "steps", "--hold", "1",
+                 "--fit", "roughness-factor,adhesion-spread", "--fix", "frequency=95", "--starts", "1",
+                 "--out", str(fit)]) == 0
+    case = tmp_path / "case"
+    shutil.copytree(root / "cases" / "channelRANS", case, ignore=shutil.ignore_patterns("run", "polyMesh"))
+    assert main(["set", str(case), "--calibration", str(fit)]) == 0
+    mat0, _fluid, p0 = kmc_inputs(read_fit(fit))
+    m = models(case)[0]
+    mat, p = material(case, m), kmc_params(m)
+    for a in ("radius", "density", "contact_radius", "jkr_force", "roughness_factor"):
+        assert getattr(mat, a) == pytest.approx(getattr(mat0, a), rel=1e-9), a
+    for a in ("adhesion_spread", "aero_cv", "aero_noise", "frequency", "frequency_model", "mechanism", "lift"):
+        assert getattr(p, a) == pytest.approx(getattr(p0, a)) if isinstance(getattr(p0, a), float) \
+            else getattr(p, a) == getattr(p0, a), a
+    assert main(["set", str(case)]) == 2          # nothing to set

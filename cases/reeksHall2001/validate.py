@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from resusfoam.calibrate.record import read_fit, wall_resuspension_entries
+from resusfoam.calibrate.record import read_fit
 from resusfoam.curves import dean_bulk_velocity, u_at_fraction
 
 HERE = Path(__file__).resolve().parent
@@ -84,10 +84,10 @@ def steps_table(u_steps: list[float], hold: float, spin_up: float, nu: float, ra
     return "table (" + " ".join(f"({a:.6g} ({b:.6g} 0 0))" for a, b in pts) + ")", t
 
 
-def resusfoam_set(case: Path, entries: dict[str, str]) -> None:
+def resusfoam_set(case: Path, entries: dict[str, str], calibration: Path) -> None:
     exe = ROOT / ".cache" / "venv" / "bin" / "resusfoam"
-    cmd = [str(exe) if exe.exists() else "resusfoam", "set", str(case)] + [f"{k}={v}" for k, v in entries.items()]
-    subprocess.run(cmd, check=True)
+    cmd = [str(exe) if exe.exists() else "resusfoam", "set", "--calibration", str(calibration), str(case)]
+    subprocess.run(cmd + [f"{k}={v}" for k, v in entries.items()], check=True)
 
 
 def cmd_setup_cfd(args: argparse.Namespace) -> int:
@@ -98,24 +98,22 @@ def cmd_setup_cfd(args: argparse.Namespace) -> int:
     for sub in ("0", "constant", "system"):
         shutil.copytree(CHANNEL / sub, cfd / sub, ignore=shutil.ignore_patterns("polyMesh"))
     doc = read_fit(HERE / "fit_kmc.toml")
-    fluid, particle = doc["fluid"], doc["particle"]
+    fluid = doc["fluid"]
     nu, rho = float(fluid["kinematic_viscosity"]), float(fluid["density"])
     table, end = steps_table(args.steps, args.hold, args.spin_up, nu)
     cp = "constant/kinematicCloudProperties"
     res = f"{cp}:cloudFunctions/resuspension"
+    # particle, surface and model from the fit (`resusfoam set --calibration`), the fluid and the protocol here
     entries = {
         "constant/transportProperties:nu": f"{nu:.10g}",
         "constant/transportProperties:rhoInf": f"{rho:.10g}",
         "constant/transportProperties:rho": f"{rho:.10g}",
-        f"{cp}:constantProperties/rho0": f"{float(particle['density']):.10g}",
-        f"{res}/monolayer/diameter": f"{2 * float(particle['radius']):.10g}",
         f"{res}/monolayer/nParcels": str(args.parcels),
-        **{f"{res}/{k}": v for k, v in wall_resuspension_entries(doc).items()},
         "0/U:boundaryField/inlet/uniformValue": table,
         "system/controlDict:endTime": f"{end:.10g}",
         "system/controlDict:writeInterval": f"{(end - args.spin_up) / 4:.10g}",
     }
-    resusfoam_set(cfd, entries)
+    resusfoam_set(cfd, entries, HERE / "fit_kmc.toml")
     with open(cfd / "steps.csv", "w") as fh:
         fh.write("step_end_time,u_tau_target,bulk_velocity\n")
         for i, u in enumerate(args.steps):

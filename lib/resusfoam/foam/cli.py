@@ -76,6 +76,10 @@ def _set(args: argparse.Namespace) -> int:
     from .dicts import edit_file
 
     case = _case(args)
+    if args.calibration:
+        _set_calibration(case, args.calibration)
+    elif not args.assignments:
+        raise InputError("ASSIGNMENT", "give at least one FILE:ENTRY=VALUE, or --calibration FIT.toml")
     for item in args.assignments:
         if "=" not in item or ":" not in item.split("=", 1)[0]:
             raise InputError("ASSIGNMENT", f"{item!r}: expected FILE:ENTRY=VALUE, e.g. "
@@ -90,6 +94,31 @@ def _set(args: argparse.Namespace) -> int:
         edit_file(case / file, [("value", entry, value)], where=file)
         print(f"{case / file}: {entry} {value}")
     return 0
+
+
+def _set_calibration(case: Path, fit: str) -> None:
+    """Write a KMC calibration (particle, surface and model values of FIT.toml) into every wallResuspension entry
+    of the case; the monolayer's diameter and the cloud's rho0 become the calibrated particle's."""
+    from ..calibrate.record import read_fit, wall_resuspension_entries
+    from .case import cloud_properties_path, models
+    from .dicts import edit_file
+
+    doc = read_fit(fit, option="--calibration")
+    entries = wall_resuspension_entries(doc)
+    cp = cloud_properties_path(case)
+    where = str(cp.relative_to(case))
+    found = models(case)
+    if not found:
+        raise InputError("CASE", f"{case}: no wallResuspension entry under cloudFunctions in {where}")
+    particle = doc["particle"]
+    edits = [("value", "constantProperties/rho0", f"{float(particle['density']):.10g}")]
+    for m in found:
+        edits += [("value", f"cloudFunctions/{m.name}/{k}", v) for k, v in entries.items()]
+        if m.monolayer:
+            edits.append(("value", f"cloudFunctions/{m.name}/monolayer/diameter",
+                          f"{2 * float(particle['radius']):.10g}"))
+    edit_file(cp, edits, where=where)
+    print(f"{cp}: {', '.join(m.name for m in found)} <- {fit} ({', '.join(f'{k} {v}' for k, v in entries.items())})")
 
 
 def _check_model_keyword(case: Path, file: str, entry: str, item: str) -> None:
@@ -263,7 +292,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "keyword path, e.g. constant/kinematicCloudProperties:cloudFunctions/resuspension/monolayer/nParcels=2000. "
         "Only the value's characters change; a missing entry is added to its (existing) parent dictionary.")
     p.add_argument("case", metavar="CASE", help="OpenFOAM case directory")
-    p.add_argument("assignments", nargs="+", metavar="ASSIGNMENT", help="FILE:ENTRY=VALUE (raw OpenFOAM text)")
+    p.add_argument("assignments", nargs="*", metavar="ASSIGNMENT", help="FILE:ENTRY=VALUE (raw OpenFOAM text)")
+    p.add_argument("--calibration", metavar="FIT.toml", default=None,
+                   help="write a `resusfoam calibrate --model kmc` record into every wallResuspension entry: "
+                        "contactRadius, jkrForce, roughnessFactor, adhesionSpread, mechanism, lift, frequencyModel, "
+                        "frequency, aeroNoise, aeroCv; the monolayer diameter and constantProperties/rho0 of the "
+                        "calibrated particle (applied before the ASSIGNMENTs)")
     p.set_defaults(func=_set)
 
     p = sub.add_parser(
