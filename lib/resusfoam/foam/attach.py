@@ -349,10 +349,7 @@ def _complete_cloud(cp: Path, app: str) -> None:
     ]
     if not dicts.has(cp, "solution/interpolationSchemes"):
         need.append(("solution/interpolationSchemes", {"rho": "cell", "U": "cellPoint", "mu": "cell"}))
-    if app in ("DPMFoam", "DPMDyMFoam"):
-        need.append(("subModels/collisionModel", "none"))
-    else:
-        need.append(("subModels/collisionModel", "none"))
+    need.append(("subModels/collisionModel", "none"))
     missing = [(k, v) for k, v in need if not dicts.has(cp, k)]
     if missing:
         dicts.set_entries(cp, missing, where)

@@ -222,11 +222,8 @@ def _face_by_face(fh, t, f, n_cfd, dt0, mat, params, fluid, particles, seed):
         n_tot += m_i
     fk = remaining / n_cfd
     sigma = np.sqrt(var) / n_cfd
-    keep = np.isin(tc, out_t)
     fk_at = np.interp(tc, out_t, fk)
-    sg_at = np.interp(tc, out_t, sigma)
-    sg_at = np.maximum(sg_at, 0.5 / n_cfd)
-    del keep
+    sg_at = np.maximum(np.interp(tc, out_t, sigma), 0.5 / n_cfd)
     return tc, f[sel], fk_at, sg_at, n_tot, int(used.size)
 
 

@@ -108,7 +108,7 @@ def _equal(a: Any, b: Any) -> bool:
         import numpy as np
 
         if isinstance(a, (str, bool)) or isinstance(b, (str, bool)):
-            return type(a) is type(b) and a == b or (isinstance(a, str) and isinstance(b, str) and a == b)
+            return type(a) is type(b) and a == b
         if hasattr(a, "value") and hasattr(b, "value"):
             return a == b
         return bool(np.array_equal(np.asarray(a, dtype=object if isinstance(a, tuple) else None),

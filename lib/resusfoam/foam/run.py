@@ -26,15 +26,12 @@ A failing step raises :class:`RunError` with the last lines of its log.
 from __future__ import annotations
 
 import os
-import re
 import shlex
 import shutil
 import signal
 import subprocess
-import sys
 import threading
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError, RunFailure
