@@ -66,14 +66,13 @@ from typing import Any
 
 from ..errors import InputError, RunFailure
 from .clone import clone_case
+from . import schema
 
 __all__ = ["Study", "StudyResult", "load_spec", "run_study"]
 
 RAMP_KEYS = ("start", "end", "duration", "hold")
-COEFF_KEYS = {
-    "roughness_factor": "roughnessFactor", "frequency": "frequency", "mechanism": "mechanism", "lift": "lift",
-    "aero_noise": "aeroNoise", "aero_cv": "aeroCv", "adhesion_spread": "adhesionSpread", "seed": "seed",
-}
+#: study parameter -> wallResuspension keyword: the particle/surface and model keys of the one schema
+COEFF_KEYS = {k.field: k.keyword for k in schema.KEYS if k.owner in ("material", "kmc") or k.field == "seed"}
 OTHER_KEYS = ("material", "n_parcels")
 RESULT_COLUMNS = ("u10_cfd", "u50_cfd", "u90_cfd", "u10_kmc", "u50_kmc", "u90_kmc", "final_fraction_cfd",
                   "final_fraction_kmc", "max_abs_z", "wall_time")
@@ -121,7 +120,7 @@ def _check_param(name: str, where: str) -> None:
 
 
 _INT_KEYS = ("seed", "n_parcels")
-_WORD_KEYS = ("material", "mechanism", "lift", "aero_noise", "patch")
+_WORD_KEYS = ("material", "patch") + tuple(k.field for k in schema.KEYS if k.kind == "word" and k.field in COEFF_KEYS)
 
 
 def _check_value(name: str, value: Any, where: str) -> None:
@@ -284,7 +283,7 @@ def _write_json(path: Path, data: dict[str, Any]) -> None:
 
 def apply_point(case: Path, study: Study, pt: dict[str, Any]) -> None:
     """Write a point's parameters into its cloned case (textual edits only)."""
-    from . import dictedit as de
+    from . import dicts as de
     from .case import models
     from .ramp import apply_ramp
 
