@@ -78,9 +78,16 @@ class Progress:
         if self.tty is None:
             self.tty = sys.stderr.isatty()
 
+    #: seconds between two redraws of the bar (every line goes through the analyzers)
+    redraw: float = 0.2
+
     def feed(self, lines: list[str]) -> None:
         for ln in lines:
             self._an.analyzeLine(ln)
+        now = time.monotonic()
+        if now - self._last_draw < self.redraw:
+            return
+        self._last_draw = now
         try:
             t = float(self._an.getTime())
         except (TypeError, ValueError):
@@ -119,6 +126,10 @@ class Progress:
                 print(self.line(t), file=sys.stderr, flush=True)
 
     def done(self) -> None:
+        try:
+            self.update(float(self._an.getTime()))   # the last state, whatever the redraw throttle skipped
+        except (TypeError, ValueError):
+            pass
         if self.enabled and self.tty:
             sys.stderr.write("\n")
             sys.stderr.flush()

@@ -15,10 +15,10 @@ Steps (each logged to ``CASE/log.<step>``, appended on a restart):
    second call continues an interrupted run);
 5. in parallel, ``reconstructPar -newTimes`` so that renders and exports see the fields.
 
-Progress and monitoring: every log line goes through PyFoam's log analyzers (:mod:`.monitor`): a bar on a
-terminal (simulated time, %, ETA, fraction remaining, u*), plain lines otherwise. The processes themselves
-are started here, not by PyFoam's ``BasicRunner`` (which starts them through a shell in the caller's process
-group, so the ranks of an ``mpirun`` cannot be stopped as a group; see docs/cases.md).
+Processes, progress and monitoring: every command is run by PyFoam's ``BasicRunner`` (:mod:`.runner`: as
+the leader of its own session and process group, so an interrupt stops ``mpirun`` and its ranks together),
+and every log line goes through PyFoam's log analyzers (:mod:`.monitor`): a bar on a terminal (simulated
+time, %, ETA, fraction remaining, u*), plain lines otherwise.
 
 The OpenFOAM environment is taken from ``$RESUSFOAM_ROOT/.cache/ofenv.sh`` when the solver is not on PATH.
 A failing step raises :class:`RunError` with the last lines of its log.
@@ -39,6 +39,7 @@ from . import dicts
 from .case import check_library, cloud_properties_path, control_value, route, time_dirs, velocity_file
 from .monitor import Progress
 from .ramp import read_ramp
+from .runner import run_command
 
 
 class RunError(RunFailure):
@@ -115,35 +116,34 @@ def run_step(cmd: list[str], case: Path, log: str, *, env: dict[str, str], progr
         raise RunError(f"{' '.join(cmd)} not started in {case}: interrupted")
     logp = case / log
     t_start = time.monotonic()
-    with open(logp, "ab" if append else "wb") as fh:
-        proc = subprocess.Popen(cmd, cwd=case, stdout=fh, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-        try:
-            with _RUNNING_LOCK:
-                _RUNNING.add(proc)
-            if on_spawn is not None:
-                on_spawn(proc)
-            with open(logp, "rb") as rd:
-                rd.seek(0, os.SEEK_END)
-                pos = rd.tell()
-                while proc.poll() is None:
-                    time.sleep(0.2)
-                    if progress is not None:
-                        rd.seek(pos)
-                        chunk = rd.read()
-                        last = chunk.rfind(b"\n")
-                        if last >= 0:
-                            pos += last + 1
-                            progress.feed(chunk[: last + 1].decode(errors="replace").splitlines())
-            _kill_group(proc.pid)  # what the leader left behind in its group (e.g. ranks of a failed mpirun)
-        except BaseException:
-            _kill(proc)
-            raise
-        finally:
-            with _RUNNING_LOCK:
-                _RUNNING.discard(proc)
+    procs: list[subprocess.Popen] = []
+
+    def spawned(proc: subprocess.Popen) -> None:
+        procs.append(proc)
+        with _RUNNING_LOCK:
+            _RUNNING.add(proc)
+        if on_spawn is not None:
+            on_spawn(proc)
+
+    def line(text: str) -> None:
+        if progress is not None:
+            progress.feed([text])
+
+    try:
+        with open(logp, "a" if append else "w", encoding="utf-8", errors="replace") as fh:
+            try:
+                rc, _ = run_command(cmd, case, fh, env=env, on_line=line, on_spawn=spawned, on_stop=_kill)
+            except OSError as exc:
+                if procs:
+                    raise
+                raise RunError(f"{' '.join(cmd)} could not be started in {case}: {exc.strerror or exc}") from None
+            _kill_group(procs[0].pid)  # what the leader left behind in its group (e.g. ranks of a failed mpirun)
+    finally:
+        with _RUNNING_LOCK:
+            for p in procs:
+                _RUNNING.discard(p)
     if progress is not None:
         progress.done()
-    rc = proc.returncode
     if rc != 0:
         raise RunError(f"{' '.join(cmd)} failed in {case} (exit code {rc}); last lines of {logp}:\n{tail(logp)}")
     return time.monotonic() - t_start
