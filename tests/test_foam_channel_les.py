@@ -116,6 +116,58 @@ def test_les_bulk_velocity_follows_ramp(les):
     assert np.all(np.abs(unc / tgt - 1) < 0.01), np.abs(unc / tgt - 1).max()
 
 
+# ---------------------------------------------------------------- the finer variant, statistics mode
+
+@pytest.fixture(scope="module")
+def les_fine(tmp_path_factory):
+    """``./Allrun --fine --quick --statistics 0.01``: the 48 x 40 x 48 mesh, the coarse developed state mapped
+    onto it, 0.05 s spin-up, 0.01 s of face history at constant U0, ``resusfoam wallstats``."""
+    case = fresh_case("channelLES", tmp_path_factory.mktemp("lesfine") / "channelLES")
+    t0 = time.monotonic()
+    proc = foam("./Allrun --fine --quick --statistics 0.01", case, timeout=900)
+    print(f"channelLES --fine --quick --statistics 0.01: {time.monotonic() - t0:.0f} s")
+    return case, proc
+
+
+def test_fine_variant_mesh_and_mapped_state(les_fine):
+    case, _ = les_fine
+    assert re.search(r"nCells:\s*92160\b", (case / "log.blockMesh").read_text())
+    assert "interpolating U" in (case / "log.mapFields").read_text()
+    assert not (case / "coarse").exists()          # the mapping source is removed
+    tt, uu = ubar_table(case)
+    assert np.all(uu == uu[0]) and tt[-1] == pytest.approx(0.06)   # statistics: constant bulk speed U0
+
+
+def test_fine_statistics_written_and_plausible(les_fine):
+    """The face history covers every lower-wall face (48 x 48), wallstats wrote its plot and snippet, and the
+    mean u* is that of a turbulent channel at Re_m 5600: Dean's law within 15 % (0.05 s after mapping the coarse
+    state; the developed fine LES gives 0.105 vs 0.109 m/s, cases/channelLES/README.md)."""
+    case, proc = les_fine
+    hist = sorted((case / "postProcessing").rglob("lowerWall_faces.dat"))
+    assert len(hist) == 1
+    faces = np.loadtxt(hist[0], comments="#")
+    assert faces.shape == (2304, 5)
+    assert (case / "wallstats_lowerWall.png").stat().st_size > 5000
+    snippet = (case / "wallstats_lowerWall.snippet").read_text()
+    assert "aeroNoise" in snippet and "aeroCorrelationTime" in snippet
+    m = re.search(r"mean u\* ([0-9.eE+-]+) m/s", proc.stdout)
+    assert m, proc.stdout[-2000:]
+    dean = float(dean_u_tau(1.68))
+    assert abs(float(m.group(1)) / dean - 1) < 0.15, (m.group(1), dean)
+    assert "DNS Re_tau~180" in proc.stdout
+
+
+def test_fine_allrun_refuses_a_mesh_change_and_bad_options(les_fine):
+    case, _ = les_fine
+    proc = foam("./Allrun --quick", case, check=False)     # the case holds the fine mesh
+    assert proc.returncode == 2 and "holds a run on the fine mesh" in proc.stdout
+    for opts, text in (("--statistics -1", "--statistics -1: expected a duration in (0, 1000) s"),
+                       ("--statistics abc", "--statistics abc: expected a duration"),
+                       ("--fine --from-scratch", "--from-scratch and --fine exclude each other")):
+        proc = foam(f"./Allrun {opts}", case, check=False)
+        assert proc.returncode == 2 and text in proc.stdout, (opts, proc.stdout[-500:])
+
+
 # ---------------------------------------------------------------- rampedMeanVelocityForce unit tests
 
 @pytest.fixture()
