@@ -162,6 +162,7 @@ class SessionRunner(BasicRunner):
 
     def lineHandle(self, line: str) -> None:  # noqa: N802 (PyFoam's hook)
         self._log.write(line + "\n")
+        self._log.flush()             # live for pyFoamPlotWatcher/tail -f, and nothing lost if we are killed
         if self._on_line is not None:
             self._on_line(line)
 
