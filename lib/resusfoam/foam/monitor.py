@@ -78,14 +78,15 @@ class Progress:
         if self.tty is None:
             self.tty = sys.stderr.isatty()
 
-    #: seconds between two redraws of the bar (every line goes through the analyzers)
+    #: seconds between two redraws of the terminal bar (every line goes through the analyzers; plain lines
+    #: are printed at each new tenth of the run)
     redraw: float = 0.2
 
     def feed(self, lines: list[str]) -> None:
         for ln in lines:
             self._an.analyzeLine(ln)
         now = time.monotonic()
-        if now - self._last_draw < self.redraw:
+        if self.tty and now - self._last_draw < self.redraw:   # a terminal bar: redraw at most every 0.2 s
             return
         self._last_draw = now
         try:
