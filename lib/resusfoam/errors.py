@@ -1,13 +1,40 @@
 """Errors shared by the whole package."""
 from __future__ import annotations
 
+import re
+from typing import Mapping
+
+#: a backticked API name in a message: `u_tau_start`, `Fluid.density`
+_API_NAME = re.compile(r"`([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)`")
+
 
 class InputError(ValueError):
-    """Bad user input. ``parameter`` names the offending option/argument (e.g. ``"--radius"`` or ``"radius"``)."""
+    """Bad user input.
+
+    ``parameter`` names the offending input as the caller gave it: the API name (Python keyword, dataclass
+    field, e.g. ``"u_tau_max"``), a case or spec entry (``"cloudFunctions/resuspension/roughnessFactor"``,
+    ``"spec: jobs"``) or a file. Other parameters referred to in ``message`` are written between backticks
+    (`` `u_tau_start` ``). ``str()`` is ``"parameter: message"``. The command line maps the API names to its
+    options with :meth:`for_cli` (see :func:`resusfoam.inputs.run_command`).
+    """
 
     def __init__(self, parameter: str, message: str) -> None:
         self.parameter = parameter
+        self.message = message
         super().__init__(f"{parameter}: {message}")
+
+    def __reduce__(self):  # keep both arguments through pickling (e.g. a process pool)
+        return (type(self), (self.parameter, self.message))
+
+    def for_cli(self, flags: Mapping[str, str]) -> "InputError":
+        """A copy named for the command line: ``parameter`` and every backticked API name in the message
+        replaced by its entry in ``flags`` (``{"u_tau_max": "--u-tau-max"}``; the backticks are dropped);
+        names not in ``flags`` are left as they are (backticks kept)."""
+
+        def flag(m: re.Match[str]) -> str:
+            return flags.get(m.group(1), m.group(0))
+
+        return InputError(flags.get(self.parameter, self.parameter), _API_NAME.sub(flag, self.message))
 
 
 class RunFailure(RuntimeError):

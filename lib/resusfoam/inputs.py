@@ -22,6 +22,11 @@ Every sub-command (and any new one registered in :mod:`resusfoam.cli`) gets thes
   1 failed run (:class:`~resusfoam.errors.RunFailure`, out of memory, an unexpected error), 128 + signal number
   when interrupted (130 Ctrl-C, 143 SIGTERM, 129 SIGHUP). A one-line message, never a traceback unless
   ``resusfoam --debug`` (or ``RESUSFOAM_DEBUG=1``).
+* **Names.** Library code raises :class:`~resusfoam.errors.InputError` with the API name of the parameter
+  (``u_tau_max``; other parameters in the message between backticks, `` `u_tau_start` ``). :func:`run_command`
+  maps them to the options of the command that ran (:func:`cli_flags`: argparse dest -> longest option string,
+  positional -> metavar, plus the command's :func:`flag_aliases` where an API name differs from the dest), so
+  the command line says ``--u-tau-max``. CLI modules may also raise with the option itself.
 * **Signals.** SIGTERM and SIGHUP raise :class:`Interrupted` (a KeyboardInterrupt) in the main thread, so the
   code that owns child processes (``resusfoam run``/``study``, :mod:`resusfoam.foam.run`) stops their process
   groups, records the state and exits through the same path as Ctrl-C.
@@ -45,8 +50,8 @@ from .errors import InputError, RunFailure
 
 __all__ = [
     "EXIT_FAILED", "EXIT_INPUT", "Interrupted", "MAX_OUTPUT_POINTS", "atomic_write", "check_output",
-    "check_size", "csv_output", "finite", "finite_float", "foam_value", "harden_parser", "input_file", "integer",
-    "memory_limit", "plot_output", "read_numeric_csv", "read_text", "run_command",
+    "check_size", "cli_flags", "csv_output", "finite", "finite_float", "flag_aliases", "foam_value", "harden_parser",
+    "input_file", "integer", "memory_limit", "plot_output", "read_numeric_csv", "read_text", "run_command",
 ]
 
 EXIT_FAILED = 1
@@ -367,6 +372,61 @@ def threading_main() -> bool:
     return threading.current_thread() is threading.main_thread()
 
 
+# ------------------------------------------------------------------------------- API names -> CLI options
+#: attribute of a parser holding its explicit API name -> option aliases (:func:`flag_aliases`)
+_ALIASES_ATTR = "_resusfoam_flag_aliases"
+
+
+def flag_aliases(parser: argparse.ArgumentParser, aliases: dict[str, str]) -> argparse.ArgumentParser:
+    """Declare API names of ``parser``'s command that differ from its argparse dests, e.g. ``{"times": "--time"}``
+    (an API parameter ``times`` behind the option ``--time``). :func:`cli_flags` adds them to the dest mapping.
+
+    Every alias must name an option string or a positional's metavar of ``parser`` (a typo fails here, at
+    registration, not when an error is shown)."""
+    known = {o for a in parser._actions for o in a.option_strings}
+    known |= {_positional_name(a) for a in parser._actions if not a.option_strings}
+    bad = {k: v for k, v in aliases.items() if v not in known}
+    if bad:
+        raise ValueError(f"{parser.prog}: aliases to unknown options {bad}")
+    setattr(parser, _ALIASES_ATTR, {**getattr(parser, _ALIASES_ATTR, {}), **aliases})
+    return parser
+
+
+def _positional_name(action: argparse.Action) -> str:
+    mv = action.metavar
+    if isinstance(mv, str) and mv:
+        return mv
+    return str(action.dest).upper()
+
+
+def _parser_flags(parser: argparse.ArgumentParser) -> dict[str, str]:
+    """dest -> the longest option string (positionals: their metavar, else the dest upper-cased), then aliases."""
+    out: dict[str, str] = {}
+    for a in parser._actions:
+        if isinstance(a, argparse._SubParsersAction) or a.dest in (None, argparse.SUPPRESS):
+            continue
+        out[a.dest] = max(a.option_strings, key=len) if a.option_strings else _positional_name(a)
+    out.update(getattr(parser, _ALIASES_ATTR, {}))
+    return out
+
+
+def cli_flags(parser: argparse.ArgumentParser, args: argparse.Namespace | None = None) -> dict[str, str]:
+    """API name -> command-line option for the command ``args`` chose: the main parser's options, then those of
+    each sub-command parser on the way (following the dests of the sub-parser actions, so nested sub-commands
+    work too), the innermost winning. Without ``args``: the main parser only."""
+    flags = _parser_flags(parser)
+    p: argparse.ArgumentParser | None = parser
+    while p is not None and args is not None:
+        sub = next((a for a in p._actions if isinstance(a, argparse._SubParsersAction)), None)
+        if sub is None or sub.dest in (None, argparse.SUPPRESS):
+            break
+        chosen = getattr(args, sub.dest, None)
+        p = sub.choices.get(chosen) if chosen is not None else None
+        if p is not None:
+            flags.update(_parser_flags(p))
+    return flags
+
+
 def run_command(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None) -> int:
     """Parse ``argv`` and run the chosen sub-command with the exit-code contract of the module docstring.
 
@@ -390,7 +450,8 @@ def run_command(parser: argparse.ArgumentParser, argv: Sequence[str] | None = No
     except InputError as exc:
         if debug:
             raise
-        return fail(EXIT_INPUT, str(exc))
+        # the library names its API parameters (u_tau_max); the user typed options (--u-tau-max)
+        return fail(EXIT_INPUT, str(exc.for_cli(cli_flags(parser, args))))
     except (FileNotFoundError, IsADirectoryError, NotADirectoryError, PermissionError) as exc:
         if debug:
             raise
