@@ -187,7 +187,7 @@ def test_table1_values() -> None:
     assert [(m.radius, m.density, m.roughness_factor) for m in PRESETS.values()] == [
         (35e-6, 8000.0, 100.0), (36e-6, 2500.0, 200.0), (16e-6, 2500.0, 43.0)]
     assert get_material("GLASS72").mean_adhesion_force == pytest.approx(6.59e-5 / 200)
-    with pytest.raises(InputError, match="--material"):
+    with pytest.raises(InputError, match="^material: "):
         get_material("gold")
 
 
@@ -216,15 +216,15 @@ def test_lift_lowers_threshold_and_pulloff_needs_lift() -> None:
     assert physics.threshold_friction_velocity("pulloff", lift="leighton-acrivos", **kw) > 1.14
 
 
-def test_bad_physics_inputs_name_the_option() -> None:
-    with pytest.raises(InputError, match="--lift"):
+def test_bad_physics_inputs_name_the_parameter() -> None:
+    with pytest.raises(InputError, match="^model: unknown lift model"):
         physics.lift_force(1e-5, 1.0, model="saffman")
-    with pytest.raises(InputError, match="--mechanism"):
+    with pytest.raises(InputError, match="^mechanism: "):
         physics.detachment_rate("rolls", radius=1e-5, contact_radius=1e-7, adhesion_force=1e-7, weight=0.0,
                                 drag=1e-8, lift=0.0, frequency=1.0)
-    with pytest.raises(InputError, match="--kinematic-viscosity"):
+    with pytest.raises(InputError, match=r"^Fluid\.kinematic_viscosity: "):
         physics.Fluid(1.2, 0.0)
-    with pytest.raises(InputError, match="--roughness-factor"):
+    with pytest.raises(InputError, match="^roughness_factor: "):
         get_material("ss70").with_overrides(roughness_factor=0.0)
-    with pytest.raises(InputError, match="--radius"):
+    with pytest.raises(InputError, match="^radius: "):
         get_material("ss70").with_overrides(radius=-1e-6)

@@ -53,7 +53,7 @@ def test_default_times_same_seed_and_errors() -> None:
         fraction_remaining(t, u, [25.0])
     with pytest.raises(InputError, match="strictly increasing"):
         fraction_remaining([0, 1, 1], [0, 1, 2])
-    with pytest.raises(InputError, match="--material"):
+    with pytest.raises(InputError, match="^material: "):
         fraction_remaining(t, u, material="lead")
     with pytest.raises(InputError, match="model"):
         fraction_remaining(t, u, model="dem")  # type: ignore[arg-type]

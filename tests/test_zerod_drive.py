@@ -52,7 +52,7 @@ def test_bad_series_names_the_option(tmp_path: Path, text: str, match: str) -> N
     f.write_text(text)
     with pytest.raises(InputError, match=match) as exc:
         Drive.from_csv(f)
-    assert exc.value.parameter == "--u-tau-series"
+    assert exc.value.parameter == "path"
 
 
 def test_missing_file() -> None:
@@ -62,8 +62,8 @@ def test_missing_file() -> None:
 
 @pytest.mark.parametrize(
     "args,option",
-    [((0.0, 1.0), "--ramp-rate"), ((-1.0, 1.0), "--ramp-rate"), ((0.1, 0.0), "--u-tau-max"),
-     ((0.1, 0.5, 0.6), "--u-tau-max"), ((0.1, 1.0, -0.1), "--u-tau-start")],
+    [((0.0, 1.0), "ramp_rate"), ((-1.0, 1.0), "ramp_rate"), ((0.1, 0.0), "u_tau_max"),
+     ((0.1, 0.5, 0.6), "u_tau_max"), ((0.1, 1.0, -0.1), "u_tau_start")],
 )
 def test_bad_ramp(args: tuple[float, ...], option: str) -> None:
     with pytest.raises(InputError) as exc:

@@ -244,15 +244,15 @@ def test_result_columns_and_counts() -> None:
 
 def test_bad_inputs() -> None:
     drive = Drive.ramp(0.05, 1.0)
-    with pytest.raises(InputError, match="--particles"):
+    with pytest.raises(InputError, match="^particles: "):
         run_kmc(drive, GLASS72, particles=0)
-    with pytest.raises(InputError, match="--method"):
+    with pytest.raises(InputError, match="^method: "):
         run_kmc(drive, GLASS72, method="gillespie")  # type: ignore[arg-type]
-    with pytest.raises(InputError, match="--adhesion-spread"):
+    with pytest.raises(InputError, match="^adhesion_spread: "):
         KmcParams(adhesion_spread=-0.1)
-    with pytest.raises(InputError, match="--frequency"):
+    with pytest.raises(InputError, match="^frequency: "):
         KmcParams(frequency=0.0)
-    with pytest.raises(InputError, match="--aero-noise"):
+    with pytest.raises(InputError, match="^aero_noise: "):
         KmcParams(aero_noise="white")
 
 
@@ -353,7 +353,7 @@ def test_burst_coefficient_sets_the_burst_frequency():
     np.testing.assert_allclose(default.frequency(u), 0.00658 * u ** 2 / physics.AIR.kinematic_viscosity, rtol=1e-14)
     double = RateModel(mat, physics.AIR, KmcParams(frequency_model="burst", burst_coefficient=0.01316))
     np.testing.assert_allclose(double.frequency(u), 2 * default.frequency(u), rtol=1e-14)
-    with pytest.raises(ValueError, match="burst-coefficient"):
+    with pytest.raises(ValueError, match="^burst_coefficient: "):
         KmcParams(frequency_model="burst", burst_coefficient=0.0)
 
 

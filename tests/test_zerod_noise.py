@@ -138,12 +138,12 @@ def test_same_seed_same_result() -> None:
 
 
 def test_lognormal_needs_a_correlation_time() -> None:
-    with pytest.raises(InputError, match="--aero-correlation-time"):
+    with pytest.raises(InputError, match="^aero_correlation_time: required with `aero_noise` lognormal"):
         KmcParams(aero_noise="lognormal")
-    with pytest.raises(InputError, match="--aero-correlation-time"):
+    with pytest.raises(InputError, match="^aero_correlation_time: "):
         KmcParams(aero_noise="lognormal", aero_correlation_time=-1.0)
-    with pytest.raises(InputError, match="--method"):
+    with pytest.raises(InputError, match="^method: "):
         run_kmc(DRIVE, GLASS72, KmcParams(aero_noise="lognormal", aero_correlation_time=1e-2), particles=10,
                 method="bkl")
-    with pytest.raises(InputError, match="--aero-correlation-time"):
+    with pytest.raises(InputError, match="^aero_correlation_time: "):
         _run(1e-9, seed=0, n=10)

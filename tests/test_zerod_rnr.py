@@ -109,9 +109,9 @@ def test_rnr_and_kmc_release_in_the_same_range_on_a_ramp() -> None:
 
 
 def test_bad_params() -> None:
-    with pytest.raises(InputError, match="--aero-cv"):
+    with pytest.raises(InputError, match="^aero_cv: "):
         RnrParams(aero_cv=0.0)
-    with pytest.raises(InputError, match="--lever-ratio"):
+    with pytest.raises(InputError, match="^lever_ratio: "):
         RnrParams(lever_ratio=-1.0)
-    with pytest.raises(InputError, match="--rnr-adhesion"):
+    with pytest.raises(InputError, match="^adhesion: "):
         RnrParams(adhesion="gamma")

@@ -48,7 +48,7 @@ class Material:
     """A mono-sized particle on a surface.
 
     radius [m], density [kg/m3], contact_radius a0 [m], jkr_force F_JKR [N], roughness_factor f_r [-] (> 0),
-    youngs_modulus composite E* [Pa] (informative, optional). Validated on construction; errors name the CLI option.
+    youngs_modulus composite E* [Pa] (informative, optional). Validated on construction; errors name the field.
     """
 
     name: str
@@ -60,13 +60,13 @@ class Material:
     youngs_modulus: float | None = None
 
     def __post_init__(self) -> None:
-        require_positive("--radius", self.radius)
-        require_positive("--density", self.density)
-        require_positive("--contact-radius", self.contact_radius)
-        require_positive("--jkr-force", self.jkr_force)
-        require_positive("--roughness-factor", self.roughness_factor)
+        require_positive("radius", self.radius)
+        require_positive("density", self.density)
+        require_positive("contact_radius", self.contact_radius)
+        require_positive("jkr_force", self.jkr_force)
+        require_positive("roughness_factor", self.roughness_factor)
         if self.youngs_modulus is not None:
-            require_positive("--youngs-modulus", self.youngs_modulus)
+            require_positive("youngs_modulus", self.youngs_modulus)
 
     @property
     def mean_adhesion_force(self) -> float:
@@ -89,28 +89,28 @@ class Material:
 
 def jkr_force_from_work(work_of_adhesion: float, radius: float) -> float:
     """JKR pull-off force F_JKR = 1.5·pi·W·Rp [N]; W [J/m2], radius [m]."""
-    w = require_positive("--work-of-adhesion", work_of_adhesion)
-    return 1.5 * math.pi * w * require_positive("--radius", radius)
+    w = require_positive("work_of_adhesion", work_of_adhesion)
+    return 1.5 * math.pi * w * require_positive("radius", radius)
 
 
 def work_from_jkr_force(jkr_force: float, radius: float) -> float:
     """Work of adhesion W = F_JKR / (1.5·pi·Rp) [J/m2]."""
-    return require_positive("--jkr-force", jkr_force) / (1.5 * math.pi * require_positive("--radius", radius))
+    return require_positive("jkr_force", jkr_force) / (1.5 * math.pi * require_positive("radius", radius))
 
 
 def contact_radius_from_work(work_of_adhesion: float, radius: float, youngs_modulus: float) -> float:
     """Contact radius with the review's (Table 1) convention a0 = (12·pi·W·Rp²/E*)^(1/3) [m]."""
-    w = require_positive("--work-of-adhesion", work_of_adhesion)
-    r = require_positive("--radius", radius)
-    e = require_positive("--youngs-modulus", youngs_modulus)
+    w = require_positive("work_of_adhesion", work_of_adhesion)
+    r = require_positive("radius", radius)
+    e = require_positive("youngs_modulus", youngs_modulus)
     return (12.0 * math.pi * w * r * r / e) ** (1.0 / 3.0)
 
 
 def contact_radius_textbook(work_of_adhesion: float, radius: float, youngs_modulus: float) -> float:
     """Textbook JKR zero-load radius a0 = (6·pi·W·Rp²/K)^(1/3), K = 4E*/3 [m] (for comparison only)."""
-    w = require_positive("--work-of-adhesion", work_of_adhesion)
-    r = require_positive("--radius", radius)
-    k = 4.0 * require_positive("--youngs-modulus", youngs_modulus) / 3.0
+    w = require_positive("work_of_adhesion", work_of_adhesion)
+    r = require_positive("radius", radius)
+    k = 4.0 * require_positive("youngs_modulus", youngs_modulus) / 3.0
     return (6.0 * math.pi * w * r * r / k) ** (1.0 / 3.0)
 
 
@@ -123,8 +123,8 @@ PRESETS: dict[str, Material] = {
 
 
 def get_material(name: str) -> Material:
-    """Preset by name (case-insensitive); :class:`InputError` on ``--material`` if unknown."""
+    """Preset by name (case-insensitive); :class:`InputError` on ``material`` if unknown."""
     key = str(name).strip().lower()
     if key not in PRESETS:
-        raise InputError("--material", f"unknown material {name!r} (known: {', '.join(PRESETS)})")
+        raise InputError("material", f"unknown material {name!r} (known: {', '.join(PRESETS)})")
     return PRESETS[key]

@@ -114,9 +114,10 @@ class Fluid:
     gravity: float = GRAVITY
 
     def __post_init__(self) -> None:
-        require_positive("--fluid-density", self.density)
-        require_positive("--kinematic-viscosity", self.kinematic_viscosity)
-        require_positive("--gravity", self.gravity, allow_zero=True)
+        # qualified: ``density`` alone would be the particle's (Material.density) on the command line
+        require_positive("Fluid.density", self.density)
+        require_positive("Fluid.kinematic_viscosity", self.kinematic_viscosity)
+        require_positive("Fluid.gravity", self.gravity, allow_zero=True)
 
     @property
     def dynamic_viscosity(self) -> float:
@@ -169,7 +170,7 @@ def lift_force(
         return _out(LEIGHTON_ACRIVOS_COEFFICIENT * scale * rplus**4)
     if model == "hall":
         return _out(HALL_COEFFICIENT * scale * rplus**HALL_EXPONENT)
-    raise InputError("--lift", f"unknown lift model {model!r} (choose from {', '.join(LIFT_MODELS)})")
+    raise InputError("model", f"unknown lift model {model!r} (choose from {', '.join(LIFT_MODELS)})")
 
 
 def burst_frequency(u_tau: ArrayLike, kinematic_viscosity: float = AIR.kinematic_viscosity) -> NDArray[np.float64] | float:
@@ -202,7 +203,7 @@ def mechanism_resisting_coefficient(mechanism: str, contact_radius: float, frict
         return float(friction_coefficient)
     if mechanism == "pulloff":
         return 1.0
-    raise InputError("--mechanism", f"unknown mechanism {mechanism!r} (choose from {', '.join(SINGLE_MECHANISMS)})")
+    raise InputError("mechanism", f"unknown mechanism {mechanism!r} (choose from {', '.join(SINGLE_MECHANISMS)})")
 
 
 def mechanism_driving(
@@ -222,7 +223,7 @@ def mechanism_driving(
         return _out(fd + friction_coefficient * fl)
     if mechanism == "pulloff":
         return _out(fl + 0.0 * fd)
-    raise InputError("--mechanism", f"unknown mechanism {mechanism!r} (choose from {', '.join(SINGLE_MECHANISMS)})")
+    raise InputError("mechanism", f"unknown mechanism {mechanism!r} (choose from {', '.join(SINGLE_MECHANISMS)})")
 
 
 def driving_and_resisting(
@@ -358,8 +359,8 @@ def adhesion_lognormal_parameters(mean: float, spread: float) -> tuple[float, fl
 
     ln Fa ~ N(ln(mean) - sigma²/2, sigma²), so that E[Fa] = mean.
     """
-    require_positive("adhesion mean", mean)
-    s = require_positive("--adhesion-spread", spread, allow_zero=True)
+    require_positive("mean", mean)
+    s = require_positive("spread", spread, allow_zero=True)
     return math.log(mean) - 0.5 * s * s, s
 
 

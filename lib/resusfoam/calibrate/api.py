@@ -106,14 +106,14 @@ def calibrate(
     default of roughness-factor only when that is neither fitted nor fixed. ``fix``: {name: value}.
     """
     if not datasets:
-        raise InputError("DATA.csv", "give at least one data file")
+        raise InputError("datasets", "give at least one data file")
     specs = parameter_specs(model)
     kmc_options = kmc_options or KmcParams()
     rnr_options = rnr_options or RnrParams()
     fix = dict(fix or {})
     for name in fit:
         if name not in FITTABLE[model]:
-            raise InputError("--fit", f"unknown fit parameter {name!r} for --model {model} "
+            raise InputError("fit", f"unknown fit parameter {name!r} for `model` {model} "
                                       f"(choose from {', '.join(FITTABLE[model])})")
     if model == "kmc":
         defaults = kmc_defaults()
@@ -124,8 +124,14 @@ def calibrate(
         defaults["aero-cv"] = rnr_options.aero_cv
     schedules = [protocol.schedule(d) for d in datasets]
     cm = _model(model, material, fluid, kmc_options, rnr_options, schedules)
-    res = fit_curves(cm, datasets, protocol, fit=fit, fixed=fix, defaults=defaults,
-                     particles_counted=particles_counted, starts=starts)
+    try:
+        res = fit_curves(cm, datasets, protocol, fit=fit, fixed=fix, defaults=defaults,
+                         particles_counted=particles_counted, starts=starts)
+    except InputError as exc:
+        if exc.parameter != "fixed":
+            raise
+        # fit_curves' ``fixed`` is this function's ``fix``
+        raise InputError("fix", exc.message.replace("`fixed`", "`fix`")) from None
     sched, cu = curve_schedule(protocol, datasets)
     curve_model = _model(model, material, fluid, kmc_options, rnr_options, [sched])
     curve = curve_model.fractions(res.values)[0]
@@ -221,8 +227,8 @@ def _document(cal: Calibration, model: str, kmc: KmcParams, rnr: RnrParams, coun
     }
 
 
-def plot_calibration(path: str | Path, cal: Calibration, title: str = "") -> Path:
-    """Data points, fitted curve and its 95 % band, vs u* (log axis)."""
+def plot_calibration(path: str | Path, cal: Calibration, title: str = "", option: str = "path") -> Path:
+    """Data points, fitted curve and its 95 % band, vs u* (log axis); an OS error names ``option``."""
     import matplotlib
 
     matplotlib.use("Agg", force=True)
@@ -232,7 +238,7 @@ def plot_calibration(path: str | Path, cal: Calibration, title: str = "") -> Pat
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError("--plot", f"cannot write {str(p)!r}: {exc.strerror or exc}") from None
+        raise InputError(option, f"cannot write {str(p)!r}: {exc.strerror or exc}") from None
     res = cal.fit
     fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=120)
     try:
@@ -256,7 +262,7 @@ def plot_calibration(path: str | Path, cal: Calibration, title: str = "") -> Pat
         try:
             fig.savefig(p)
         except OSError as exc:
-            raise InputError("--plot", f"cannot write {str(p)!r}: {exc.strerror or exc}") from None
+            raise InputError(option, f"cannot write {str(p)!r}: {exc.strerror or exc}") from None
     finally:
         plt.close(fig)
     return p
@@ -320,8 +326,8 @@ def predict(
     mat = scaled_material(doc, radius, density, 1.0)
     fl = fluid or fluid_of(doc)
     if model == "rnr" and biasi_scaling:
-        m0, s0 = biasi_parameters(r0)
-        m1, s1 = biasi_parameters(mat.radius)
+        m0, s0 = biasi_parameters(r0, parameter="biasi_scaling")
+        m1, s1 = biasi_parameters(mat.radius, parameter="biasi_scaling")
         v = dict(res.values)
         v["adhesion-median"] *= m1 / m0
         v["adhesion-spread"] *= s1 / s0
@@ -332,7 +338,7 @@ def predict(
     else:
         _, _, rp = rnr_inputs(doc)
         kp = KmcParams()
-    t_out = drive.output_times(output_points)
+    t_out = drive.output_times(output_points, parameter="output_points")
     t_grid = drive.grid(400, extra=t_out)
     idx = np.searchsorted(t_grid, t_out - 1e-12 * max(drive.end - drive.start, 1e-300))
     sched = Schedule("drive", t_grid=t_grid, u_grid=drive.u_tau_at(t_grid), index=np.clip(idx, 0, t_grid.size - 1))

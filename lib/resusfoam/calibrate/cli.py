@@ -10,7 +10,8 @@ from .. import physics
 from ..errors import InputError, require_positive
 from ..materials import Material, contact_radius_from_work, get_material, jkr_force_from_work
 from ..physics import Fluid
-from ..zerod.cli import _accept_negative_numbers, drive_from_args
+from ..inputs import flag_aliases
+from ..zerod.cli import FLUID_ALIASES, _accept_negative_numbers, drive_from_args
 from ..zerod.drive import Drive
 from ..zerod.kmc import AERO_NOISE, KmcParams, write_columns_csv
 from ..zerod.rnr import DEFAULT_LEVER_RATIO, RnrParams
@@ -92,7 +93,7 @@ def _protocol(args: argparse.Namespace) -> Protocol:
     if args.u_tau_series is not None:
         if args.protocol not in (None, "series"):
             raise InputError("--u-tau-series", f"give either --protocol {args.protocol} or --u-tau-series, not both")
-        return Protocol("series", series=Drive.from_csv(args.u_tau_series), series_path=args.u_tau_series)
+        return Protocol("series", series=Drive.from_csv(args.u_tau_series, option="u_tau_series"), series_path=args.u_tau_series)
     if args.protocol is None:
         raise InputError("--protocol", "required: --protocol steps|exposure --hold S, --protocol ramp "
                                        "--ramp-rate X, or --u-tau-series FILE")
@@ -131,9 +132,10 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     cal = calibrate(datasets, protocol, model=args.model, material=material, fluid=fluid, fit=fit, fix=fix,
                     particles_counted=args.particles_counted, kmc_options=kmc, rnr_options=rnr, starts=args.starts,
                     command=command.strip())
-    write_fit(args.out, cal.document, header="resusfoam calibration record (SI units); see docs/calibration.md")
+    write_fit(args.out, cal.document, header="resusfoam calibration record (SI units); see docs/calibration.md",
+              option="out")
     if args.plot:
-        plot_calibration(args.plot, cal)
+        plot_calibration(args.plot, cal, option="plot")
     res = cal.fit
     print(f"calibrate: {args.model} on {len(datasets)} run(s), {res.n_points} points, {protocol.describe()}; "
           f"objective {res.objective_kind} = {res.objective:.5g}" +
@@ -175,7 +177,7 @@ def _command_line(args: argparse.Namespace) -> str:
 
 
 def _cmd_predict(args: argparse.Namespace) -> int:
-    doc = read_fit(args.calibration)
+    doc = read_fit(args.calibration, option="calibration")
     drive = drive_from_args(args)
     if args.output_points < 2:
         raise InputError("--output-points", f"must be >= 2, got {args.output_points}")
@@ -261,6 +263,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     g.add_argument("--plot", metavar="FIT.png", help="data, fitted curve and 95 %% band")
     _accept_negative_numbers(p)
     p.set_defaults(func=_cmd_calibrate)
+    # API names that differ from the dests (the rest map by dest, resusfoam.inputs.cli_flags)
+    flag_aliases(p, {**FLUID_ALIASES, "youngs_modulus": "--composite-modulus", "kind": "--protocol",
+                     "series": "--u-tau-series", "datasets": "DATA.csv"})
 
     p = subparsers.add_parser("predict", help="carry a calibration to another particle size or flow history",
                               description=_PRED_DESC, formatter_class=_Formatter)
@@ -283,3 +288,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     g.add_argument("--output-points", type=int, default=301, metavar="N", help="output rows (default: %(default)s)")
     _accept_negative_numbers(p)
     p.set_defaults(func=_cmd_predict)
+    flag_aliases(p, {"Fluid.density": "--fluid-density", "Fluid.kinematic_viscosity": "--kinematic-viscosity",
+                     "biasi_scaling": "--biasi-size-scaling"})

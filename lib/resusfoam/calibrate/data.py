@@ -130,17 +130,17 @@ class Protocol:
 
     def __post_init__(self) -> None:
         if self.kind not in PROTOCOLS:
-            raise InputError("--protocol", f"must be one of {', '.join(PROTOCOLS)}, got {self.kind!r}")
+            raise InputError("kind", f"must be one of {', '.join(PROTOCOLS)}, got {self.kind!r}")
         if self.kind in ("steps", "exposure"):
             if self.hold is None:
-                raise InputError("--hold", f"required with --protocol {self.kind} (seconds at each u*)")
-            require_positive("--hold", self.hold)
+                raise InputError("hold", f"required with `kind` {self.kind} (seconds at each u*)")
+            require_positive("hold", self.hold)
         if self.kind == "ramp":
             if self.ramp_rate is None:
-                raise InputError("--ramp-rate", "required with --protocol ramp")
-            require_positive("--ramp-rate", self.ramp_rate)
+                raise InputError("ramp_rate", "required with `kind` ramp")
+            require_positive("ramp_rate", self.ramp_rate)
         if self.kind == "series" and self.series is None:
-            raise InputError("--u-tau-series", "required for the series protocol")
+            raise InputError("series", "required for the series protocol")
 
     def describe(self) -> str:
         if self.kind in ("steps", "exposure"):
@@ -205,7 +205,7 @@ def steps_drive(u_levels: NDArray[np.float64], hold: float, switch: float = 1e-6
     """A :class:`Drive` that holds each u* of ``u_levels`` [m/s] for ``hold`` [s] (switching linearly in
     ``switch`` [s]), and the times [s] at the end of each hold (where a steps-protocol point is read)."""
     u = np.asarray(u_levels, dtype=np.float64)
-    hold = require_positive("--hold", hold)
+    hold = require_positive("hold", hold)
     t: list[float] = [0.0]
     v: list[float] = [float(u[0])]
     ends: list[float] = []

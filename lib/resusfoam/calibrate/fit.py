@@ -114,16 +114,16 @@ def fit_curves(
     allowed = FITTABLE[model.model]
     fit = list(dict.fromkeys(fit))
     if not fit:
-        raise InputError("--fit", "give at least one parameter to fit")
+        raise InputError("fit", "give at least one parameter to fit")
     for name in fit:
         if name not in allowed:
-            raise InputError("--fit", f"unknown fit parameter {name!r} for --model {model.model} "
-                                      f"(choose from {', '.join(allowed)})")
+            raise InputError("fit", f"unknown fit parameter {name!r} for `model` {model.model} "
+                                    f"(choose from {', '.join(allowed)})")
         if name in fixed:
-            raise InputError("--fix", f"{name} is both fitted (--fit) and fixed (--fix); choose one")
+            raise InputError("fixed", f"{name} is both fitted (`fit`) and fixed (`fixed`); choose one")
     for name in fixed:
         if name not in specs:
-            raise InputError("--fix", f"unknown parameter {name!r} for --model {model.model} "
+            raise InputError("fixed", f"unknown parameter {name!r} for `model` {model.model} "
                                       f"(choose from {', '.join(specs)})")
     base: dict[str, float] = {}
     status: dict[str, str] = {}
@@ -131,17 +131,17 @@ def fit_curves(
         if name in fit:
             status[name] = "fitted"
         elif name in fixed:
-            base[name] = specs[name].check(fixed[name], "--fix")
+            base[name] = specs[name].check(fixed[name], "fixed")
             status[name] = "fixed"
         elif name in defaults:
             base[name] = float(defaults[name])
             status[name] = "default"
         else:
-            raise InputError("--fix", f"{name} has no default here: fit it (--fit) or fix it (--fix {name}=VALUE)")
+            raise InputError("fixed", f"{name} has no default here: fit it (`fit`) or fix it (`fixed` {name}=VALUE)")
     f_data = np.concatenate([d.fraction for d in datasets])
     n_pts = int(f_data.size)
     if n_pts <= len(fit):
-        raise InputError("--fit", f"{len(fit)} fitted parameter(s) need more than {n_pts} data points")
+        raise InputError("fit", f"{len(fit)} fitted parameter(s) need more than {n_pts} data points")
     fs = [specs[n] for n in fit]
     lo = np.array([s.to_internal(s.lower) for s in fs])
     hi = np.array([s.to_internal(s.upper) for s in fs])
@@ -376,7 +376,7 @@ def identifiability_report(result: FitResult, protocol: Protocol, datasets: Sequ
             notes.append(
                 f"k and f_r trade off along a ridge: within the 95 % region k runs over [{k.min():.3g}, {k.max():.3g}] Hz "
                 f"while f_r*ln(e*k*t_c) (t_c = {tc:.3g} s) stays in [{comb.min():.4g}, {comb.max():.4g}] "
-                f"(best {best:.4g}). Report this combination, not k; fix k (--fix frequency=...) to quote f_r.")
+                f"(best {best:.4g}). Report this combination, not k; fix k (frequency = ...) to quote f_r.")
     if result.model == "kmc" and "aero-cv" in result.profiles and "adhesion-spread" in result.fitted:
         prof = result.profiles["aero-cv"]
         ok = prof.delta <= result.thresholds[0.95]
@@ -398,7 +398,7 @@ def identifiability_report(result: FitResult, protocol: Protocol, datasets: Sequ
                 f"the best fit has e*k*t_c = {ekt:.3g} < 3: the eq.-6 rate is capped at e*k, so each step removes at "
                 f"most 1 - exp(-e*k*t_c) = {1 - math.exp(-ekt):.2f} of the deposit and the curve's shape comes from "
                 "the number of steps, not from the adhesion spread. This k is fixed by the cap (and the data's "
-                "tail), not by the activated physics; prefer a k from the flow (e.g. 0.00658 u*^2/nu) with --fix.")
+                "tail), not by the activated physics; prefer fixing k to one from the flow (e.g. 0.00658 u*^2/nu).")
     for n in bad:
         if not any(n in s for s in notes):
             p = result.profiles[n]

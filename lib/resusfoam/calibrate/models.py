@@ -81,7 +81,7 @@ RNR_PARAMETERS: dict[str, ParamSpec] = {
                                  "geometric spread sigma' of Fa/F_JKR (std of ln Fa = ln sigma')"),
     "aero-cv": ParamSpec("aero-cv", "-", 0.02, 2.0, "log", 0.1, 0.4, "rms/mean of the aerodynamic force"),
 }
-#: what may be given to --fit for each model (RnR's aero-cv can only be fixed, as in Reeks & Hall)
+#: what may be given to ``fit`` for each model (RnR's aero-cv can only be fixed, as in Reeks & Hall)
 FITTABLE: dict[str, tuple[str, ...]] = {
     "kmc": ("roughness-factor", "adhesion-spread", "frequency", "aero-cv"),
     "rnr": ("adhesion-median", "adhesion-spread"),
@@ -94,7 +94,7 @@ def parameter_specs(model: str) -> dict[str, ParamSpec]:
         return KMC_PARAMETERS
     if model == "rnr":
         return RNR_PARAMETERS
-    raise InputError("--model", f"must be kmc or rnr, got {model!r}")
+    raise InputError("model", f"must be kmc or rnr, got {model!r}")
 
 
 def _gauss_nodes(n: int, half_width: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

@@ -90,20 +90,20 @@ def _is_aot(v: Any) -> bool:
     return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
 
 
-def write_fit(path: str | Path, doc: Mapping[str, Any], header: str = "") -> Path:
-    """Write ``doc`` as TOML to ``path`` (parents created); an OS error becomes an InputError on --out."""
+def write_fit(path: str | Path, doc: Mapping[str, Any], header: str = "", option: str = "path") -> Path:
+    """Write ``doc`` as TOML to ``path`` (parents created); an OS error becomes an InputError on ``option``."""
     p = Path(path)
     try:
         if p.parent and not p.parent.exists():
             p.parent.mkdir(parents=True, exist_ok=True)
         p.write_text(to_toml(doc, header))
     except OSError as exc:
-        raise InputError("--out", f"cannot write {str(p)!r}: {exc.strerror or exc}") from None
+        raise InputError(option, f"cannot write {str(p)!r}: {exc.strerror or exc}") from None
     return p
 
 
-def read_fit(path: str | Path, option: str = "--calibration") -> dict[str, Any]:
-    """Read and check a FIT.toml written by ``resusfoam calibrate``."""
+def read_fit(path: str | Path, option: str = "path") -> dict[str, Any]:
+    """Read and check a FIT.toml written by ``resusfoam calibrate``; errors name ``option``."""
     p = Path(path)
     if not p.is_file():
         raise InputError(option, f"no such file: {str(p)!r}")
@@ -138,7 +138,7 @@ def scaled_material(doc: Mapping[str, Any], radius: float | None = None, density
     r0 = float(p["radius"])
     r = r0 if radius is None else float(radius)
     if r <= 0.0 or not math.isfinite(r):
-        raise InputError("--radius", f"must be > 0, got {radius!r}")
+        raise InputError("radius", f"must be > 0, got {radius!r}")
     rho = float(p["density"]) if density is None else float(density)
     w = float(p["work_of_adhesion"])
     e = p.get("composite_modulus")
@@ -150,11 +150,12 @@ def scaled_material(doc: Mapping[str, Any], radius: float | None = None, density
                     float(e) if e else None)
 
 
-def kmc_inputs(doc: Mapping[str, Any], radius: float | None = None, density: float | None = None
-               ) -> tuple[Material, Fluid, KmcParams]:
-    """(Material, Fluid, KmcParams) of a KMC calibration (optionally carried to another radius/density)."""
+def kmc_inputs(doc: Mapping[str, Any], radius: float | None = None, density: float | None = None,
+               option: str = "doc") -> tuple[Material, Fluid, KmcParams]:
+    """(Material, Fluid, KmcParams) of a KMC calibration (optionally carried to another radius/density); an RnR
+    calibration is an error naming ``option``."""
     if doc["calibration"].get("model") != "kmc":
-        raise InputError("--calibration", f"this is a {doc['calibration'].get('model')} calibration, not kmc")
+        raise InputError(option, f"this is a {doc['calibration'].get('model')} calibration, not kmc")
     v = parameter_values(doc)
     m = doc["model"]
     mat = scaled_material(doc, radius, density, v["roughness-factor"])
@@ -173,11 +174,12 @@ def rnr_lognormal(median: float, gspread: float) -> tuple[float, float]:
     return 1.0 / (median * math.exp(0.5 * s * s)), s
 
 
-def rnr_inputs(doc: Mapping[str, Any], radius: float | None = None, density: float | None = None
-               ) -> tuple[Material, Fluid, RnrParams]:
-    """(Material, Fluid, RnrParams) of an RnR calibration: its median/spread as the equivalent log-normal."""
+def rnr_inputs(doc: Mapping[str, Any], radius: float | None = None, density: float | None = None,
+               option: str = "doc") -> tuple[Material, Fluid, RnrParams]:
+    """(Material, Fluid, RnrParams) of an RnR calibration: its median/spread as the equivalent log-normal (a KMC
+    calibration is an error naming ``option``)."""
     if doc["calibration"].get("model") != "rnr":
-        raise InputError("--calibration", f"this is a {doc['calibration'].get('model')} calibration, not rnr")
+        raise InputError(option, f"this is a {doc['calibration'].get('model')} calibration, not rnr")
     v = parameter_values(doc)
     m = doc["model"]
     fr, s = rnr_lognormal(v["adhesion-median"], v["adhesion-spread"])
@@ -188,11 +190,11 @@ def rnr_inputs(doc: Mapping[str, Any], radius: float | None = None, density: flo
     return mat, fluid_of(doc), params
 
 
-def wall_resuspension_entries(doc: Mapping[str, Any]) -> dict[str, str]:
+def wall_resuspension_entries(doc: Mapping[str, Any], option: str = "doc") -> dict[str, str]:
     """The ``wallResuspension`` keywords of a KMC calibration, as dictionary values (SI units): contactRadius [m],
     jkrForce [N], roughnessFactor [-], adhesionSpread [-], mechanism, lift, frequencyModel, frequency [Hz],
     aeroNoise, aeroCv [-] (what ``resusfoam set CASE --calibration FIT.toml`` writes)."""
-    mat, _fluid, p = kmc_inputs(doc)
+    mat, _fluid, p = kmc_inputs(doc, option=option)
     return {
         "contactRadius": f"{mat.contact_radius:.10g}",
         "jkrForce": f"{mat.jkr_force:.10g}",

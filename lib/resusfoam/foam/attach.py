@@ -170,20 +170,20 @@ def _is_mppic(case: Path, cp: Path, app: str) -> bool:
 def check_not_mppic(case: Path) -> None:
     app = str(dicts.get(case / "system" / "controlDict", "application", "") or "")
     if _is_mppic(case, cloud_properties_path(case), app):
-        raise InputError("CASE", f"{case}: {MPPIC_REASON}")
+        raise InputError("case", f"{case}: {MPPIC_REASON}")
 
 
 def _resolve_material(material: str | None, coefficients: dict[str, float] | None, calibration: str | None):
-    """(Material, KmcParams or None) from --material, the coefficients or --calibration."""
+    """(Material, KmcParams or None) from ``material``, the ``coefficients`` or ``calibration``."""
     from ..materials import Material, get_material
 
     given = [x for x in (material, calibration) if x] + (["coefficients"] if coefficients else [])
     if len(given) > 1 and not (coefficients and material):
-        raise InputError("--material", "give one of --material, --calibration or the coefficients")
+        raise InputError("material", "give one of `material`, `calibration` or the coefficients")
     if calibration:
         from ..calibrate.record import kmc_inputs, read_fit
 
-        mat, _fluid, params = kmc_inputs(read_fit(calibration))
+        mat, _fluid, params = kmc_inputs(read_fit(calibration, option="calibration"), option="calibration")
         return mat, params
     base = get_material(material or DEFAULT_MATERIAL)
     if coefficients:

@@ -104,7 +104,7 @@ def _set_calibration(case: Path, fit: str) -> None:
     from .dicts import edit_file
 
     doc = read_fit(fit, option="--calibration")
-    entries = wall_resuspension_entries(doc)
+    entries = wall_resuspension_entries(doc, option="calibration")
     cp = cloud_properties_path(case)
     where = str(cp.relative_to(case))
     found = models(case)

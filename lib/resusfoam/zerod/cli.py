@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import physics
 from ..errors import InputError
-from ..inputs import atomic_write, check_output_points, check_size, csv_output, plot_output
+from ..inputs import atomic_write, check_output_points, check_size, csv_output, flag_aliases, plot_output
 from ..curves import u_at_fraction
 from ..materials import PRESETS, Material, contact_radius_from_work, get_material, jkr_force_from_work
 from ..physics import Fluid
@@ -45,6 +45,13 @@ _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 def _accept_negative_numbers(p: argparse.ArgumentParser) -> None:
     if hasattr(p, "_negative_number_matcher"):
         p._negative_number_matcher = _NEGATIVE_NUMBER  # type: ignore[attr-defined]
+
+
+#: API names that differ from the dests of their options (the rest map by dest, resusfoam.inputs.cli_flags):
+#: Fluid's fields are qualified (plain ``density`` is the particle's)
+FLUID_ALIASES = {"Fluid.density": "--fluid-density", "Fluid.kinematic_viscosity": "--kinematic-viscosity",
+                 "Fluid.gravity": "--gravity"}
+_RNR_ALIASES = {"adhesion": "--rnr-adhesion"}  # RnrParams.adhesion
 
 
 # ------------------------------------------------------------------------------------------ option groups
@@ -210,7 +217,7 @@ def drive_from_args(args: argparse.Namespace) -> Drive:
     if args.u_tau_series is not None:
         if ramp_given:
             raise InputError("--u-tau-series", "give either --u-tau-series or --ramp-rate/--u-tau-max, not both")
-        return Drive.from_csv(args.u_tau_series)
+        return Drive.from_csv(args.u_tau_series, option="u_tau_series")
     if args.ramp_rate is None:
         raise InputError("--ramp-rate", "required (with --u-tau-max) unless --u-tau-series is given")
     if args.u_tau_max is None:
@@ -298,8 +305,9 @@ def _from_calibration(args: argparse.Namespace, model: str) -> tuple[Material, F
 
     if args.material is not None:
         raise InputError("--calibration", "give either --calibration or --material, not both")
-    doc = read_fit(args.calibration)
-    return (kmc_inputs if model == "kmc" else rnr_inputs)(doc, radius=args.radius, density=args.density)
+    doc = read_fit(args.calibration, option="calibration")
+    return (kmc_inputs if model == "kmc" else rnr_inputs)(doc, radius=args.radius, density=args.density,
+                                                          option="calibration")
 
 
 def _cmd_kmc(args: argparse.Namespace) -> int:
@@ -432,6 +440,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     _add_calibration(p)
     _accept_negative_numbers(p)
     p.set_defaults(func=_cmd_kmc)
+    flag_aliases(p, FLUID_ALIASES)
 
     p = subparsers.add_parser("rnr", help="quasi-static Rock'n'Roll model (Reeks & Hall 2001)",
                               description=_RNR_DESC, formatter_class=_Formatter)
@@ -451,6 +460,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     _add_calibration(p)
     _accept_negative_numbers(p)
     p.set_defaults(func=_cmd_rnr)
+    flag_aliases(p, {**FLUID_ALIASES, **_RNR_ALIASES})
 
     p = subparsers.add_parser("compare-0d", help="KMC vs Rock'n'Roll on one plot",
                               description=_CMP_DESC, formatter_class=_Formatter)
@@ -464,3 +474,4 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                 out_required=False)
     _accept_negative_numbers(p)
     p.set_defaults(func=_cmd_compare)
+    flag_aliases(p, {**FLUID_ALIASES, **_RNR_ALIASES})

@@ -63,7 +63,7 @@ def compare_0d(
     output_points: int = 301,
 ) -> tuple[KmcResult, RnrResult]:
     """KMC and RnR over the same drive and output times."""
-    t_out = drive.output_times(output_points)
+    t_out = drive.output_times(output_points, parameter="output_points")
     k = run_kmc(drive, material, kmc, fluid=fluid, particles=particles, seed=seed, method=method, output_times=t_out)
     r = run_rnr(drive, material, rnr, fluid=fluid, output_times=t_out)
     return k, r

@@ -16,7 +16,7 @@ from ..errors import InputError, require_positive
 
 __all__ = ["Drive"]
 
-#: a ramp shorter than a nanosecond or longer than ~30000 years is a typo in --ramp-rate
+#: a ramp shorter than a nanosecond or longer than ~30000 years is a typo in the ramp rate
 MIN_RAMP_DURATION = 1e-9
 MAX_RAMP_DURATION = 1e12
 
@@ -27,7 +27,7 @@ class Drive:
 
     time: NDArray[np.float64]
     u_tau: NDArray[np.float64]
-    source: str = "--u-tau-series"
+    source: str = "u_tau"
 
     def __post_init__(self) -> None:
         t = np.asarray(self.time, dtype=np.float64)
@@ -54,17 +54,17 @@ class Drive:
     @classmethod
     def ramp(cls, ramp_rate: float, u_tau_max: float, u_tau_start: float = 0.0) -> "Drive":
         """Linear ramp u*(t) = u_tau_start + ramp_rate·t [m/s] from t = 0 until u* = u_tau_max."""
-        a = require_positive("--ramp-rate", ramp_rate)
-        u0 = require_positive("--u-tau-start", u_tau_start, allow_zero=True)
-        umax = require_positive("--u-tau-max", u_tau_max)
+        a = require_positive("ramp_rate", ramp_rate)
+        u0 = require_positive("u_tau_start", u_tau_start, allow_zero=True)
+        umax = require_positive("u_tau_max", u_tau_max)
         if umax <= u0:
-            raise InputError("--u-tau-max", f"must be > --u-tau-start ({u0!r}), got {u_tau_max!r}")
+            raise InputError("u_tau_max", f"must be > `u_tau_start` ({u0!r}), got {u_tau_max!r}")
         duration = (umax - u0) / a
         if not (MIN_RAMP_DURATION <= duration <= MAX_RAMP_DURATION):
-            raise InputError("--ramp-rate", f"{ramp_rate:g} m/s2 from {u0:g} to {umax:g} m/s gives a ramp of "
+            raise InputError("ramp_rate", f"{ramp_rate:g} m/s2 from {u0:g} to {umax:g} m/s gives a ramp of "
                                             f"{duration:g} s, outside [{MIN_RAMP_DURATION:g}, "
                                             f"{MAX_RAMP_DURATION:g}] s")
-        return cls(np.array([0.0, duration]), np.array([u0, umax]), source="--ramp-rate")
+        return cls(np.array([0.0, duration]), np.array([u0, umax]), source="ramp_rate")
 
     @classmethod
     def constant(cls, u_tau: float, duration: float) -> "Drive":
@@ -79,8 +79,9 @@ class Drive:
         return cls(np.asarray(time, dtype=np.float64), np.asarray(u_tau, dtype=np.float64), source=source)
 
     @classmethod
-    def from_csv(cls, path: str | Path, option: str = "--u-tau-series") -> "Drive":
-        """Read a CSV with a header containing the columns ``time`` [s] and ``u_tau`` [m/s] (others ignored)."""
+    def from_csv(cls, path: str | Path, option: str = "path") -> "Drive":
+        """Read a CSV with a header containing the columns ``time`` [s] and ``u_tau`` [m/s] (others ignored);
+        errors name ``option``."""
         from ..inputs import read_numeric_csv
 
         data = read_numeric_csv(option, path, ("time", "u_tau"), columns=())
@@ -113,11 +114,11 @@ class Drive:
         """True if u* never decreases (a ramp)."""
         return bool(np.all(np.diff(self.u_tau) >= 0.0))
 
-    def output_times(self, points: int) -> NDArray[np.float64]:
-        """``points`` equally spaced times [s] from start to end inclusive."""
+    def output_times(self, points: int, *, parameter: str = "points") -> NDArray[np.float64]:
+        """``points`` equally spaced times [s] from start to end inclusive (errors name ``parameter``)."""
         n = int(points)
         if n < 2:
-            raise InputError("--output-points", f"must be >= 2, got {points!r}")
+            raise InputError(parameter, f"must be >= 2, got {points!r}")
         return np.linspace(self.start, self.end, n)
 
     def grid(self, points: int, extra: ArrayLike | None = None) -> NDArray[np.float64]:

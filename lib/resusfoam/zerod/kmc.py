@@ -127,15 +127,15 @@ class KmcParams:
 
     def __post_init__(self) -> None:
         _check_correlation_time(self.aero_noise, self.aero_correlation_time)
-        require_positive("--adhesion-spread", self.adhesion_spread, allow_zero=True)
-        require_positive("--aero-cv", self.aero_cv, allow_zero=True)
-        require_positive("--frequency", self.frequency)
-        require_positive("--friction-coefficient", self.friction_coefficient)
-        _choice("--aero-noise", self.aero_noise, AERO_NOISE)
-        _choice("--frequency-model", self.frequency_model, FREQUENCY_MODELS)
-        require_positive("--burst-coefficient", self.burst_coefficient)
-        _choice("--mechanism", self.mechanism, physics.MECHANISMS)
-        _choice("--lift", self.lift, physics.LIFT_MODELS)
+        require_positive("adhesion_spread", self.adhesion_spread, allow_zero=True)
+        require_positive("aero_cv", self.aero_cv, allow_zero=True)
+        require_positive("frequency", self.frequency)
+        require_positive("friction_coefficient", self.friction_coefficient)
+        _choice("aero_noise", self.aero_noise, AERO_NOISE)
+        _choice("frequency_model", self.frequency_model, FREQUENCY_MODELS)
+        require_positive("burst_coefficient", self.burst_coefficient)
+        _choice("mechanism", self.mechanism, physics.MECHANISMS)
+        _choice("lift", self.lift, physics.LIFT_MODELS)
 
 
 @dataclass(frozen=True)
@@ -835,10 +835,10 @@ def run_kmc(
     params = params or KmcParams()
     n = int(particles)
     if n <= 0:
-        raise InputError("--particles", f"must be >= 1, got {particles!r}")
+        raise InputError("particles", f"must be >= 1, got {particles!r}")
     if int(seed) < 0:
-        raise InputError("--seed", f"must be >= 0, got {seed!r}")
-    _choice("--method", method, METHODS)
+        raise InputError("seed", f"must be >= 0, got {seed!r}")
+    _choice("method", method, METHODS)
     if int(grid_points) < 2:
         raise InputError("grid_points", f"must be >= 2, got {grid_points!r}")
     rng = np.random.Generator(np.random.PCG64(int(seed)))
@@ -849,7 +849,7 @@ def run_kmc(
         from .noise import sample_lognormal
 
         if method != "exact":
-            raise InputError("--method", "--aero-noise lognormal is sampled by the exact (stepped) sampler only")
+            raise InputError("method", "`aero_noise` lognormal is sampled by the exact (stepped) sampler only")
         det, x0 = sample_lognormal(model, drive, q, rng, float(params.aero_cv),
                                    float(params.aero_correlation_time), grid_points=int(grid_points))
         pop = Population(pop.adhesion_force, x0)
@@ -857,7 +857,7 @@ def run_kmc(
         det = sample_exact(model, drive, q, rng, grid_points=int(grid_points))
     else:
         det = sample_bkl(model, drive, q, rng, windows=int(bkl_windows))
-    t_out = drive.output_times(output_points) if output_times is None else np.asarray(output_times, dtype=np.float64)
+    t_out = drive.output_times(output_points, parameter="output_points") if output_times is None else np.asarray(output_times, dtype=np.float64)
     # particle released by t_out[i] <=> time <= t_out[i]: bin = first output index at or after its time
     bins = np.searchsorted(t_out, det.time, side="left")
     nb = t_out.size + 1
@@ -891,11 +891,11 @@ def _check_correlation_time(noise: str, tau: float | None) -> None:
     if noise != "lognormal":
         return
     if tau is None:
-        raise InputError("--aero-correlation-time", "required with --aero-noise lognormal (seconds; 0 = annealed "
+        raise InputError("aero_correlation_time", "required with `aero_noise` lognormal (seconds; 0 = annealed "
                          "limit, a very large value = quenched limit)")
     v = float(tau)
     if not v >= 0.0:
-        raise InputError("--aero-correlation-time", f"must be >= 0 s, got {tau!r}")
+        raise InputError("aero_correlation_time", f"must be >= 0 s, got {tau!r}")
 
 
 def _choice(option: str, value: str, choices: tuple[str, ...]) -> None:

@@ -186,7 +186,7 @@ def _step_grid(t_grid: NDArray[np.float64], tau: float) -> NDArray[np.float64]:
     n_sub = np.maximum(1, np.ceil(dt / (tau / STEPS_PER_TAU) - 1e-9)).astype(np.int64)
     total = int(n_sub.sum())
     if total > MAX_STEPS:
-        raise InputError("--aero-correlation-time",
+        raise InputError("aero_correlation_time",
                          f"{tau:g} s needs {total} time steps of at most tau/{STEPS_PER_TAU:g} over the drive "
                          f"(limit {MAX_STEPS}); give a larger correlation time, or 0 for the annealed limit")
     frac = np.concatenate([np.arange(k) / k for k in n_sub.tolist()])
@@ -244,9 +244,9 @@ def sample_lognormal(
     x0 = x.copy()
     t = _step_grid(drive.grid(grid_points), tau)
     if (t.size - 1) * float(n) > MAX_WORK:
-        raise InputError("--aero-correlation-time",
+        raise InputError("aero_correlation_time",
                          f"{tau:g} s needs {t.size - 1} steps x {n} particles (limit {MAX_WORK:g}); give a larger "
-                         "correlation time, fewer particles, or 0 for the annealed limit")
+                         "correlation time, fewer `particles`, or 0 for the annealed limit")
     u_grid = drive.u_tau_at(t)
     a_all, b_all = ou_coefficients(np.diff(t), tau)
     e = rng.standard_exponential(n)

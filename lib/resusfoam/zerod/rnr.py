@@ -77,13 +77,13 @@ class RnrParams:
 
     def __post_init__(self) -> None:
         if self.adhesion not in ADHESION_MODELS:
-            raise InputError("--rnr-adhesion", f"must be one of {', '.join(ADHESION_MODELS)}, got {self.adhesion!r}")
-        require_positive("--adhesion-spread", self.adhesion_spread, allow_zero=True)
-        require_positive("--aero-cv", self.aero_cv)
+            raise InputError("adhesion", f"must be one of {', '.join(ADHESION_MODELS)}, got {self.adhesion!r}")
+        require_positive("adhesion_spread", self.adhesion_spread, allow_zero=True)
+        require_positive("aero_cv", self.aero_cv)
         if self.lever_ratio is not None:
-            require_positive("--lever-ratio", self.lever_ratio)
+            require_positive("lever_ratio", self.lever_ratio)
         if self.lift not in physics.LIFT_MODELS:
-            raise InputError("--lift", f"must be one of {', '.join(physics.LIFT_MODELS)}, got {self.lift!r}")
+            raise InputError("lift", f"must be one of {', '.join(physics.LIFT_MODELS)}, got {self.lift!r}")
 
     def lever(self, material: Material) -> float:
         """r/a [-] for ``material``."""
@@ -92,16 +92,20 @@ class RnrParams:
         return float(self.lever_ratio)
 
 
-def biasi_parameters(radius: float) -> tuple[float, float]:
-    """Biasi et al. (2001): (median of Fa/F_JKR, geometric spread σ') for a radius [m] (fit uses r in µm)."""
-    r_um = require_positive("--radius", radius) * 1e6
+def biasi_parameters(radius: float, parameter: str = "adhesion") -> tuple[float, float]:
+    """Biasi et al. (2001): (median of Fa/F_JKR, geometric spread σ') for a radius [m] (fit uses r in µm).
+
+    A radius outside the fit is an error naming ``parameter``, the input that asked for the fit (default
+    :attr:`RnrParams.adhesion`)."""
+    r_um = require_positive("radius", radius) * 1e6
     median = 0.016 - 0.0023 * r_um**0.545
     spread = 1.8 + 0.136 * r_um**1.4
     if median <= 0.0:
         raise InputError(
-            "--rnr-adhesion",
+            parameter,
             f"the Biasi fit gives a non-positive median adhesion ({median:.3g} F_JKR) for radius {r_um:g} µm "
-            "(valid for small particles only, r < ~34 µm); use --rnr-adhesion lognormal",
+            "(valid for small particles only, r < ~34 µm)" + ("; use `adhesion` lognormal" if parameter == "adhesion"
+                                                              else ""),
         )
     return median, spread
 
@@ -183,7 +187,7 @@ def run_rnr(
 ) -> RnrResult:
     """Fraction remaining of the quasi-static RnR model over ``drive`` (deterministic; see module docstring)."""
     params = params or RnrParams()
-    t_out = drive.output_times(output_points) if output_times is None else np.asarray(output_times, dtype=np.float64)
+    t_out = drive.output_times(output_points, parameter="output_points") if output_times is None else np.asarray(output_times, dtype=np.float64)
     fa, w = adhesion_quadrature(material, params)
     t = drive.grid(grid_points, extra=t_out)
     u = drive.u_tau_at(t)
