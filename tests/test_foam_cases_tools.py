@@ -86,7 +86,7 @@ def test_ramp_errors_name_the_entry(tmp_path, capsys):
     case = _copy("channelRANS", tmp_path / "c")
     with pytest.raises(InputError) as e:
         apply_ramp(case, 1, 2, 3, patch="nozzle")
-    assert e.value.args and "--patch" in str(e.value) and "nozzle" in str(e.value) and "inlet" in str(e.value)
+    assert e.value.parameter == "patch" and "nozzle" in str(e.value) and "inlet" in str(e.value)
     assert main(["ramp", str(case), "--start", "1", "--end", "2", "--duration", "-1"]) == 2
     assert "--duration" in capsys.readouterr().err
     assert main(["ramp", str(tmp_path / "nowhere"), "--start", "1", "--end", "2", "--duration", "1"]) == 2

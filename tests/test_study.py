@@ -104,7 +104,7 @@ def test_executor_and_slurm_keys(tmp_path):
     st = load_spec(s)
     assert st.executor == "local" and st.jobs == 2
     assert load_spec(s, executor="slurm").executor == "slurm"
-    with pytest.raises(InputError, match="--executor"):
+    with pytest.raises(InputError, match="^executor: "):
         load_spec(s, executor="pbs")
     s.write_text('executor = "lsf"\n' + SPEC)
     with pytest.raises(InputError, match="spec: executor"):

@@ -139,7 +139,7 @@ def patch_types(case: Path) -> dict[str, str]:
         v = dicts.get(bm, "boundary", where="system/blockMeshDict")
         if isinstance(v, list) and v and all(isinstance(x, tuple) and len(x) == 2 for x in v):
             return {str(n): str(d.get("type", "patch")) for n, d in v}
-    raise InputError("CASE", f"{case}: no mesh to read the patches from (constant/polyMesh/boundary or "
+    raise InputError("case", f"{case}: no mesh to read the patches from (constant/polyMesh/boundary or "
                              "system/blockMeshDict's boundary): run blockMesh first")
 
 
@@ -201,27 +201,27 @@ def attach(case: str | Path, patches: list[str], *, material: str | None = None,
     """Make ``case`` resuspension-ready (see the module docstring); returns what was done."""
     case = check_case(case)
     if not patches:
-        raise InputError("--patches", "give at least one deposit wall patch")
+        raise InputError("patches", "give at least one deposit wall patch")
     cd = case / "system" / "controlDict"
     tp = case / "constant" / "transportProperties"
     cp = cloud_properties_path(case, cloud)
     app = str(dicts.get(cd, "application", "") or "").strip()
     if _is_mppic(case, cp, app):
-        raise InputError("CASE", f"{case}: {MPPIC_REASON}")
+        raise InputError("case", f"{case}: {MPPIC_REASON}")
     types = patch_types(case)
     for p in patches:
         if p not in types:
-            raise InputError("--patches", f"no patch {p!r} in {case} (patches: {', '.join(types)})")
+            raise InputError("patches", f"no patch {p!r} in {case} (patches: {', '.join(types)})")
         if types[p] != "wall":
-            raise InputError("--patches", f"{p!r} is of type {types[p]!r}, not a wall: deposits sit on wall patches "
+            raise InputError("patches", f"{p!r} is of type {types[p]!r}, not a wall: deposits sit on wall patches "
                              "(change its type to wall in the mesh, or choose a wall)")
     if region is not None:
         xmin, xmax, zmin, zmax = (float(v) for v in region)
         if not (xmin < xmax and zmin < zmax):
-            raise InputError("--region", f"expected xmin < xmax and zmin < zmax, got {region}")
+            raise InputError("region", f"expected xmin < xmax and zmin < zmax, got {region}")
     n_mono = DEFAULT_MONOLAYER if monolayer is None else int(monolayer)
     if n_mono < 0:
-        raise InputError("--monolayer", f"must be >= 0, got {monolayer}")
+        raise InputError("monolayer", f"must be >= 0, got {monolayer}")
     mat, params = _resolve_material(material, coefficients, calibration)
 
     existed = cp.is_file()
@@ -230,14 +230,14 @@ def attach(case: str | Path, patches: list[str], *, material: str | None = None,
     if route is None:
         route = "solver" if (has_cloud_solver and not fo_present) else "function-object"
     if route not in ROUTES:
-        raise InputError("--route", f"must be one of {', '.join(ROUTES)}, got {route!r}")
+        raise InputError("route", f"must be one of {', '.join(ROUTES)}, got {route!r}")
     if route == "function-object" and has_cloud_solver:
-        raise InputError("--route", f"{app} evolves its own cloud: use --route solver (the default for it)")
+        raise InputError("route", f"{app} evolves its own cloud: use `route` solver (the default for it)")
     if route == "function-object" and app not in FLOW_SOLVERS:
-        raise InputError("--route", f"the icoUncoupledKinematicCloud function object needs an incompressible "
+        raise InputError("route", f"the icoUncoupledKinematicCloud function object needs an incompressible "
                          f"flow solver ({', '.join(sorted(FLOW_SOLVERS))}), not {app!r}")
     if route == "solver" and not has_cloud_solver and app not in ("pimpleFoam", "pisoFoam"):
-        raise InputError("--route", f"no ResusFoam parcel solver replaces {app!r}: use a pimpleFoam/pisoFoam case")
+        raise InputError("route", f"no ResusFoam parcel solver replaces {app!r}: use a pimpleFoam/pisoFoam case")
     before = {p: p.read_bytes() if p.is_file() else None
               for p in (cd, tp, cp, case / "constant" / "g", case / "customRegexp")}
 
@@ -317,7 +317,7 @@ def attach(case: str | Path, patches: list[str], *, material: str | None = None,
     valid = set(schema.MODEL_KEYWORDS)
     for k in dicts.keys(cp, base):
         if k not in valid:
-            raise InputError("CASE", f"{cp}: cloudFunctions/{name}/{k} is not a wallResuspension keyword (the "
+            raise InputError("case", f"{cp}: cloudFunctions/{name}/{k} is not a wallResuspension keyword (the "
                              "library would stop on it): remove it")
 
     from .monitor import write_custom_regexp

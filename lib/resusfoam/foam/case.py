@@ -62,14 +62,14 @@ class ResuspensionModel:
 
 
 def check_case(case: str | Path) -> Path:
-    """The case directory, checked to be an OpenFOAM case; InputError('CASE') otherwise."""
+    """The case directory, checked to be an OpenFOAM case; InputError('case') otherwise."""
     p = Path(case)
     if not p.exists():
-        raise InputError("CASE", f"{p}: no such directory")
+        raise InputError("case", f"{p}: no such directory")
     if not p.is_dir():
-        raise InputError("CASE", f"{p}: not a directory")
+        raise InputError("case", f"{p}: not a directory")
     if not (p / "system" / "controlDict").is_file():
-        raise InputError("CASE", f"{p}: not an OpenFOAM case (no system/controlDict)")
+        raise InputError("case", f"{p}: not an OpenFOAM case (no system/controlDict)")
     return p
 
 
@@ -82,16 +82,16 @@ def check_library(case: str | Path, cloud: str = CLOUD_NAME) -> Path:
     p = check_case(case)
     libs = dicts.to_words(dicts.get(p / "system" / "controlDict", "libs", where="system/controlDict"))
     if LIBRARY not in libs:
-        raise InputError("CASE", f"{p}: libresusFoam is not configured: add  libs (\"{LIBRARY}\");  to "
+        raise InputError("case", f"{p}: libresusFoam is not configured: add  libs (\"{LIBRARY}\");  to "
                                  "system/controlDict (see docs/cases.md)")
     from .attach import check_not_mppic
 
     check_not_mppic(p)
     cp = cloud_properties_path(p, cloud)
     if not cp.is_file():
-        raise InputError("CASE", f"{p}: no constant/{cloud}Properties (the cloud of pimpleKinematicParcelFoam)")
+        raise InputError("case", f"{p}: no constant/{cloud}Properties (the cloud of pimpleKinematicParcelFoam)")
     if not models(p, cloud):
-        raise InputError("CASE", f"{p}: constant/{cloud}Properties has no cloudFunctions entry of type "
+        raise InputError("case", f"{p}: constant/{cloud}Properties has no cloudFunctions entry of type "
                                  "wallResuspension (see docs/cases.md)")
     return p
 
@@ -139,7 +139,7 @@ def carrier_density(case: str | Path) -> float:
         v = dicts.get(tp, k, where=where)
         if v is not None:
             return dicts.to_float(v, f"transportProperties/{k}")
-    raise InputError("CASE", f"{case}: constant/transportProperties has none of {', '.join(order)} (the carrier "
+    raise InputError("case", f"{case}: constant/transportProperties has none of {', '.join(order)} (the carrier "
                      "density: `resusfoam attach` adds the one the route needs)")
 
 
@@ -151,7 +151,7 @@ def fluid(case: str | Path):
     case = Path(case)
     tp = case / "constant" / "transportProperties"
     if not tp.is_file():
-        raise InputError("CASE", f"{case}: no constant/transportProperties")
+        raise InputError("case", f"{case}: no constant/transportProperties")
     nu = dicts.to_float(dicts.get(tp, "nu", where="constant/transportProperties"), "transportProperties/nu")
     rho = carrier_density(case)
     g = 9.81
@@ -170,14 +170,14 @@ def particle_density(case: str | Path, cloud: str = CLOUD_NAME) -> float:
 
 
 def _api_error(model: ResuspensionModel, exc: InputError) -> InputError:
-    """An API-named error (``--roughness-factor``) renamed to the case entry it came from."""
+    """An API-named error (``roughness_factor``) renamed to the case entry it came from."""
     extra = {"radius": "monolayer/diameter", "density": "constantProperties/rho0"}
-    name = exc.parameter.lstrip("-").replace("-", "_")
-    key = extra.get(name) or schema.option_to_keyword(exc.parameter)
+    key = extra.get(exc.parameter) or schema.option_to_keyword(exc.parameter)
     if key is None:
         return exc
     where = key if key.startswith("constantProperties") else f"cloudFunctions/{model.name}/{key}"
-    return InputError(where, str(exc).split(": ", 1)[-1])
+    # other fields named in the message (`aero_noise`) as their keywords too (aeroNoise)
+    return InputError(where, exc.for_cli({k.field: k.keyword for k in schema.KEYS}).message)
 
 
 def material(case: str | Path, model: ResuspensionModel, cloud: str = CLOUD_NAME):

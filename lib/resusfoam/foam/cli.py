@@ -6,8 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..errors import InputError
-from ..inputs import check_output, check_size, csv_output, foam_value, plot_output
+from ..errors import InputError, require_positive
+from ..inputs import check_output, check_size, csv_output, flag_aliases, foam_value, plot_output
 
 
 def _case(args: argparse.Namespace) -> Path:
@@ -63,7 +63,7 @@ def _attach(args: argparse.Namespace) -> int:
     coeffs = {k: getattr(args, k) for k in ("contact_radius", "jkr_force", "roughness_factor", "density")
               if getattr(args, k) is not None}
     if args.diameter is not None:
-        coeffs["radius"] = 0.5 * args.diameter
+        coeffs["radius"] = 0.5 * require_positive("--diameter", args.diameter)  # else Material's `radius` error
     if args.calibration and (args.material or coeffs):
         raise InputError("--calibration", "give either --calibration or --material/the coefficients, not both")
     r = attach(_case(args), args.patches, material=args.material, coefficients=coeffs or None, route=args.route,
@@ -339,6 +339,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="drive the KMC with the area-mean u* even when the case wrote a face history (default: face by "
                    "face when CASE/postProcessing has <patch>_uTau.dat, see faceHistoryInterval)")
     p.set_defaults(func=_compare)
+    # API names of compare_case that differ from the dests (the rest map by dest, resusfoam.inputs.cli_flags)
+    flag_aliases(p, {"out_csv": "--out", "out_png": "--plot"})
 
     p = sub.add_parser(
         "study", formatter_class=fmt,
@@ -372,6 +374,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--patch", default=None, help="deposit patch (default: the first wallResuspension patch)")
     p.add_argument("--out", default=None, help="PNG path (default: CASE/deposit.png)")
     p.set_defaults(func=_render)
+    flag_aliases(p, {"times": "--time"})  # render_deposit(times=)
 
     p = sub.add_parser(
         "export", formatter_class=fmt,
@@ -385,6 +388,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--patch", default=None, help="deposit patch (default: the first wallResuspension patch)")
     p.add_argument("--out", default=None, help="output directory (default: CASE/export)")
     p.set_defaults(func=_export)
+    flag_aliases(p, {"times": "--time", "formats": "--format", "out_dir": "--out"})  # export_case(...)
 
     p = sub.add_parser(
         "wallstats", formatter_class=fmt,
@@ -406,3 +410,4 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", default=None, help="PNG (default: CASE/wallstats_<patch>.png)")
     p.add_argument("--snippet", default=None, help="snippet file (default: CASE/wallstats_<patch>.snippet)")
     p.set_defaults(func=_wallstats)
+    flag_aliases(p, {"snippet_out": "--snippet"})  # wallstats_case(snippet_out=)

@@ -113,14 +113,15 @@ def collect(case: str | Path, cloud: str | None = None, model: str | None = None
     return out
 
 
-def write_csv(series: TimeSeries, path: str | Path) -> Path:
-    """Write one patch's series as CSV with header ``time,u_tau,fraction_remaining,...`` (SI units)."""
+def write_csv(series: TimeSeries, path: str | Path, option: str = "path") -> Path:
+    """Write one patch's series as CSV with header ``time,u_tau,fraction_remaining,...`` (SI units); an OS error
+    names ``option``."""
     from ..inputs import atomic_write
 
     path = Path(path)
     table = np.column_stack([series[c] for c in CSV_COLUMNS])
     # never leaves a half-written result
-    atomic_write("--out", path, lambda tmp: np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS),
+    atomic_write(option, path, lambda tmp: np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS),
                                                        comments="", fmt="%.10g"))
     return path
 
@@ -131,8 +132,8 @@ def collect_case(case: str | Path, patch: str | None = None, out: str | Path | N
     if patch is None:
         patch = next(iter(series))
     if patch not in series:
-        raise InputError("--patch", f"no output for patch {patch!r}; available: {sorted(series)}")
-    return write_csv(series[patch], out or Path(case) / "resuspension.csv")
+        raise InputError("patch", f"no output for patch {patch!r}; available: {sorted(series)}")
+    return write_csv(series[patch], out or Path(case) / "resuspension.csv", option="out")
 
 
 @dataclass
@@ -191,7 +192,7 @@ def face_history(case: str | Path, patch: str, cloud: str | None = None, model: 
             if faces is None:
                 faces = fr
             elif fr.shape[0] != faces.shape[0]:
-                raise InputError("CASE", f"{ff}: {fr.shape[0]} faces, the first segment has {faces.shape[0]}")
+                raise InputError("case", f"{ff}: {fr.shape[0]} faces, the first segment has {faces.shape[0]}")
             rows = _numeric_rows(uf, faces.shape[0] + 1)
             start = _float_dir(seg)
             if merged is None:

@@ -70,13 +70,13 @@ class Comparison:
 KMC_BYTES_PER_PARTICLE = 200
 
 
-def read_csv(path: str | Path, option: str = "CASE") -> dict[str, np.ndarray]:
+def read_csv(path: str | Path, option: str = "case") -> dict[str, np.ndarray]:
     """A CFD time series (``resusfoam collect``'s resuspension.csv); errors name ``option``, the file and the row."""
     from ..inputs import input_file, read_numeric_csv
 
     p = Path(path)
-    if option == "CASE" and not p.exists():
-        raise InputError("CASE", f"{p} not found (run the case and `resusfoam collect` first)")
+    if option == "case" and not p.exists():
+        raise InputError("case", f"{p} not found (run the case and `resusfoam collect` first)")
     input_file(option, p)
     return read_numeric_csv(option, p, ("time", "u_tau", "fraction_remaining"),
                             finite_columns=("time", "u_tau", "fraction_remaining", "deposited"))
@@ -97,13 +97,13 @@ def pick_model(case: Path, patch: str | None, model: str | None = None) -> fc.Re
     if model:
         ms = [m for m in ms if m.name == model]
         if not ms:
-            raise InputError("--model", f"no wallResuspension entry {model!r} in {case}")
+            raise InputError("model", f"no wallResuspension entry {model!r} in {case}")
     if patch:
         ms = [m for m in ms if patch in m.patches]
         if not ms:
-            raise InputError("--patch", f"no wallResuspension entry acts on patch {patch!r}")
+            raise InputError("patch", f"no wallResuspension entry acts on patch {patch!r}")
     if not ms:
-        raise InputError("CASE", f"{case}: no wallResuspension entry")
+        raise InputError("case", f"{case}: no wallResuspension entry")
     return ms[0]
 
 
@@ -124,17 +124,17 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
 
     if particles is not None:
         if int(particles) < 1:
-            raise InputError("--particles", f"must be >= 1, got {particles!r}")
-        check_size("--particles", int(particles), KMC_BYTES_PER_PARTICLE, "particles")
+            raise InputError("particles", f"must be >= 1, got {particles!r}")
+        check_size("particles", int(particles), KMC_BYTES_PER_PARTICLE, "particles")
     if csv is None:
         _collect_if_stale(case, m)
-    data = read_csv(csv or case / "resuspension.csv", "--csv" if csv else "CASE")
+    data = read_csv(csv or case / "resuspension.csv", "csv" if csv else "case")
     t, u, f = data["time"], data["u_tau"], data["fraction_remaining"]
     n_cfd = int(round(float(data["deposited"][-1]))) if "deposited" in data else 0
     if t.size < 2:
-        raise InputError("CASE", f"{case}: resuspension.csv has fewer than 2 rows")
+        raise InputError("case", f"{case}: resuspension.csv has fewer than 2 rows")
     if n_cfd <= 0:
-        raise InputError("CASE", f"{case}: nothing deposited on the patch (deposited = 0)")
+        raise InputError("case", f"{case}: nothing deposited on the patch (deposited = 0)")
     mat = fc.material(case, m)
     params = fc.kmc_params(m)
     fluid = fc.fluid(case)
@@ -147,7 +147,7 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
 
     fh = face_history(case, m.deposit_patch, model=m.name) if faces is not False else None
     if faces and fh is None:
-        raise InputError("--faces", f"{case}: no face history of {m.deposit_patch} (set faceHistoryInterval > 0)")
+        raise InputError("faces", f"{case}: no face history of {m.deposit_patch} (set faceHistoryInterval > 0)")
     method, n_faces = "area-mean", 0
     if fh is not None and fh.deposited.sum() > 0:
         method = "face-by-face"
@@ -156,7 +156,7 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
         t, u, f = t[keep], u[keep], f[keep]
     else:
         n_kmc = int(particles) if particles is not None else max(20 * n_cfd, 20000)
-        check_size("--particles", n_kmc, KMC_BYTES_PER_PARTICLE, "particles (default: 20 x CFD parcels)")
+        check_size("particles", n_kmc, KMC_BYTES_PER_PARTICLE, "particles (default: 20 x CFD parcels)")
         k = run_kmc(drive, mat, params, fluid=fluid, particles=n_kmc, seed=seed, output_times=t)
         fk = k.fraction_remaining
         fcl = np.clip(fk, 1.0 / n_cfd, 1 - 1.0 / n_cfd)
@@ -176,11 +176,11 @@ def compare_case(case: str | Path, *, patch: str | None = None, csv: str | Path 
     cmp = Comparison(t, u, f, fk, fr, sigma, z, n_cfd, n_kmc, m.name, mat, method, n_faces)
     out_csv = Path(out_csv) if out_csv else case / "compare.csv"
     table = np.column_stack([t, u, f, fk, fr, sigma, z])
-    atomic_write("--out", out_csv, lambda tmp: np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS),
+    atomic_write("out_csv", out_csv, lambda tmp: np.savetxt(tmp, table, delimiter=",", header=",".join(CSV_COLUMNS),
                                                           comments="", fmt="%.8g"))
     if out_png:
         png = case / "resuspension.png" if out_png == "default" else Path(out_png)
-        atomic_write("--plot", png, lambda tmp: plot_comparison(cmp, tmp, title or f"{case.resolve().name}: {m.name} ({m.word('mechanism', 'rolling')}, "
+        atomic_write("out_png", png, lambda tmp: plot_comparison(cmp, tmp, title or f"{case.resolve().name}: {m.name} ({m.word('mechanism', 'rolling')}, "
                                            f"aeroNoise {m.word('aeroNoise', 'none')})"))
     return cmp
 
@@ -198,12 +198,12 @@ def _face_by_face(fh, t, f, n_cfd, dt0, mat, params, fluid, particles, seed):
     sel = t >= t0 - 1e-12 * max(1.0, abs(t0))
     tc = t[sel]
     if tc.size < 2:
-        raise InputError("CASE", "fewer than 2 rows of the CFD series after the face history starts")
+        raise InputError("case", "fewer than 2 rows of the CFD series after the face history starts")
     # the cloud's first step ends at t[0]: each face's drive starts one step earlier, at its first u*
     th = np.concatenate([[min(t[0], t0) - dt0], fh.time])
     per = 20 if particles is None else None
     total = int(particles) if particles is not None else 20 * int(n_i.sum())
-    check_size("--particles", total, KMC_BYTES_PER_PARTICLE, "particles (default: 20 x CFD parcels)")
+    check_size("particles", total, KMC_BYTES_PER_PARTICLE, "particles (default: 20 x CFD parcels)")
     out_t = np.concatenate([[t0], tc[tc > t0]]) if not np.isclose(tc[0], t0) else tc
     remaining = np.zeros(out_t.size)
     var = np.zeros(out_t.size)

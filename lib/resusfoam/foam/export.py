@@ -40,10 +40,10 @@ def export_case(case: str | Path, *, times: list[str] | None = None, formats: li
     from ..inputs import check_output
 
     case = fc.check_case(case)
-    check_output("--out", out_dir or case / "export", directory=True)
+    check_output("out_dir", out_dir or case / "export", directory=True)
     for fmt in formats:
         if fmt not in ("vtu", "xdmf"):
-            raise InputError("--format", f"must be vtu or xdmf, got {fmt!r}")
+            raise InputError("formats", f"must be vtu or xdmf, got {fmt!r}")
     patch = patch or default_patch(case)
     r = reader(case, patch)
     sel = select_times(field_times(r, SURFACE_FIELDS[0], case), times, default_n=None)
@@ -51,17 +51,17 @@ def export_case(case: str | Path, *, times: list[str] | None = None, formats: li
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError("--out", f"cannot create directory {out}: {exc.strerror or exc}") from None
+        raise InputError("out_dir", f"cannot create directory {out}: {exc.strerror or exc}") from None
     paths = []
     for t in sel:
         poly = patch_at(r, patch, t)
         fields = [f for f in SURFACE_FIELDS if f in poly.cell_data]
         if not fields:
-            raise InputError("--time", f"no resuspension fields on {patch} at t = {t:g}")
+            raise InputError("times", f"no resuspension fields on {patch} at t = {t:g}")
         m = _to_meshio(poly, fields)
         for fmt in formats:
             if fmt not in ("vtu", "xdmf"):
-                raise InputError("--format", f"must be vtu or xdmf, got {fmt!r}")
+                raise InputError("formats", f"must be vtu or xdmf, got {fmt!r}")
             p = out / f"{patch}_{t:g}.{fmt}"
             tmp = out / f".{patch}_{t:g}.tmp.{fmt}"
             m.write(tmp)

@@ -27,7 +27,7 @@ def _pyvista():
 def default_patch(case: Path) -> str:
     ms = fc.models(case)
     if not ms or not ms[0].patches:
-        raise InputError("--patch", f"{case}: no wallResuspension patch; give --patch")
+        raise InputError("patch", f"{case}: no wallResuspension patch; give `patch`")
     return ms[0].deposit_patch or ms[0].patches[0]
 
 
@@ -39,7 +39,7 @@ def reader(case: Path, patch: str):
     r = pv.POpenFOAMReader(str(marker))
     if f"patch/{patch}" not in r.patch_array_names:
         names = [n[6:] for n in r.patch_array_names if n.startswith("patch/")]
-        raise InputError("--patch", f"no patch {patch!r} in {case} (patches: {', '.join(names)})")
+        raise InputError("patch", f"no patch {patch!r} in {case} (patches: {', '.join(names)})")
     r.disable_all_patch_arrays()
     r.enable_patch_array(f"patch/{patch}")
     return r
@@ -54,8 +54,10 @@ def field_times(r, field: str, case: Path | None = None) -> list[float]:
 
 
 def select_times(available: list[float], spec: list[str] | None, default_n: int | None = 4) -> list[float]:
+    """The write times of ``available`` that ``spec`` names (numbers, 'all', 'latest'); errors name ``times``
+    (the parameter of render_deposit and export_case that ``spec`` comes from)."""
     if not available:
-        raise InputError("--time", "no write time with deposit fields (has the case run?)")
+        raise InputError("times", "no write time with deposit fields (has the case run?)")
     if not spec:
         if default_n is None or len(available) <= default_n:
             return list(available)
@@ -70,10 +72,10 @@ def select_times(available: list[float], spec: list[str] | None, default_n: int 
         try:
             t = float(s)
         except ValueError:
-            raise InputError("--time", f"{s!r} is not a number, 'all' or 'latest'") from None
+            raise InputError("times", f"{s!r} is not a number, 'all' or 'latest'") from None
         best = min(available, key=lambda a: abs(a - t))
         if abs(best - t) > 1e-6 * max(1.0, abs(t)):
-            raise InputError("--time", f"no write time {s} (available: {', '.join(f'{a:g}' for a in available)})")
+            raise InputError("times", f"no write time {s} (available: {', '.join(f'{a:g}' for a in available)})")
         out.append(best)
     return out
 

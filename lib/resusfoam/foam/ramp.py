@@ -33,21 +33,21 @@ class Ramp:
     def __post_init__(self) -> None:
         import math
 
-        for name, v in (("--start", self.start), ("--end", self.end), ("--duration", self.duration),
-                        ("--hold", self.hold), *(("--direction", c) for c in self.direction)):
+        for name, v in (("start", self.start), ("end", self.end), ("duration", self.duration),
+                        ("hold", self.hold), *(("direction", c) for c in self.direction)):
             if not math.isfinite(float(v)):
                 raise InputError(name, f"must be a finite number, got {v!r}")
         if not self.duration > 0:
-            raise InputError("--duration", f"must be > 0 s, got {self.duration!r}")
+            raise InputError("duration", f"must be > 0 s, got {self.duration!r}")
         if self.start < 0:
-            raise InputError("--start", f"must be >= 0 m/s, got {self.start!r}")
+            raise InputError("start", f"must be >= 0 m/s, got {self.start!r}")
         if self.end < 0:
-            raise InputError("--end", f"must be >= 0 m/s, got {self.end!r}")
+            raise InputError("end", f"must be >= 0 m/s, got {self.end!r}")
         if self.hold < 0:
-            raise InputError("--hold", f"must be >= 0 s, got {self.hold!r}")
+            raise InputError("hold", f"must be >= 0 s, got {self.hold!r}")
         n = sum(c * c for c in self.direction) ** 0.5
         if n == 0:
-            raise InputError("--direction", "must not be the zero vector")
+            raise InputError("direction", "must not be the zero vector")
         object.__setattr__(self, "direction", tuple(float(c) / n for c in self.direction))
 
     @property
@@ -124,15 +124,15 @@ def apply_ramp(case: str | Path, start: float, end: float, duration: float, *, p
     r0 = Ramp(float(start), float(end), float(duration), float(hold), tuple(direction or (1.0, 0.0, 0.0)))
     del r0  # checks the numbers before any file is read
     if int(writes) < 1:
-        raise InputError("--writes", f"must be >= 1, got {writes!r}")
+        raise InputError("writes", f"must be >= 1, got {writes!r}")
     ufile = velocity_file(case)
     if ufile is None:
-        raise InputError("CASE", f"{case}: no 0/U (nor 0/U.<continuousPhase>)")
+        raise InputError("case", f"{case}: no 0/U (nor 0/U.<continuousPhase>)")
     where = f"0/{ufile.name}"
     names = dicts.keys(ufile, "boundaryField", where=where)
     entry = dicts.get(ufile, ("boundaryField", patch), where=where)
     if not isinstance(entry, dict):
-        raise InputError("--patch", f"no boundary entry {patch!r} in {ufile} (entries: {', '.join(names)})")
+        raise InputError("patch", f"no boundary entry {patch!r} in {ufile} (entries: {', '.join(names)})")
     typ = str(entry.get("type", "")).strip()
     if direction is None:
         direction = _direction_of(entry.get("uniformValue")) or _direction_of(entry.get("value")) or (1.0, 0.0, 0.0)

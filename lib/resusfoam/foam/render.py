@@ -38,9 +38,9 @@ def render_deposit(case: str | Path, *, times: list[str] | None = None, field: s
     from ..inputs import plot_output
 
     case = fc.check_case(case)
-    plot_output("--out", out or case / "deposit.png")
+    plot_output("out", out or case / "deposit.png")
     if field not in SURFACE_FIELDS:
-        raise InputError("--field", f"must be one of {', '.join(SURFACE_FIELDS)}, got {field!r}")
+        raise InputError("field", f"must be one of {', '.join(SURFACE_FIELDS)}, got {field!r}")
     patch = patch or default_patch(case)
     pv = _pyvista()
     r = reader(case, patch)
@@ -49,7 +49,7 @@ def render_deposit(case: str | Path, *, times: list[str] | None = None, field: s
     for t in sel:
         m = patch_at(r, patch, t)
         if field not in m.cell_data:
-            raise InputError("--time", f"no field {field} on {patch} at t = {t:g}")
+            raise InputError("times", f"no field {field} on {patch} at t = {t:g}")
         box = _box(case, patch)
         if box is not None:
             c = m.cell_centers().points
@@ -122,7 +122,7 @@ def _profile(meshes, field: str, axis: int, patch: str, out: Path, case: Path) -
     ax.legend(fontsize=8)
     fig.tight_layout()
     try:
-        atomic_write("--out", out, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+        atomic_write("out", out, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
     finally:
         plt.close(fig)
     return out

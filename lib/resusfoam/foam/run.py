@@ -333,17 +333,17 @@ def run_case(case: str | Path, *, np: int = 1, spin_up: float | None = None, pro
     ``on_spawn(proc)`` is called for every process started (see :func:`run_step`)."""
     case = check_library(case)
     if int(np) < 1:
-        raise InputError("--np", f"must be >= 1, got {np!r}")
+        raise InputError("np", f"must be >= 1, got {np!r}")
     np = int(np)
     env = foam_env()
     times: dict[str, float] = {}
     app = str(control_value(case, "application") or "").strip()
     if not app:
-        raise InputError("CASE", f"{case}: system/controlDict has no application entry")
+        raise InputError("case", f"{case}: system/controlDict has no application entry")
     end_time = dicts.to_float(control_value(case, "endTime"), "controlDict/endTime")
     if not (case / "constant" / "polyMesh").is_dir():
         if not (case / "system" / "blockMeshDict").is_file():
-            raise InputError("CASE", f"{case}: no mesh (constant/polyMesh) and no system/blockMeshDict")
+            raise InputError("case", f"{case}: no mesh (constant/polyMesh) and no system/blockMeshDict")
         times["blockMesh"] = run_step(["blockMesh"], case, "log.blockMesh", env=env, on_spawn=on_spawn)
     par = np > 1
     if par:

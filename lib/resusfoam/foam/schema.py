@@ -117,7 +117,8 @@ def default(key: Key | str) -> Any:
 
 
 def option_to_keyword(parameter: str) -> str | None:
-    """``--roughness-factor`` (an API/CLI name) -> ``roughnessFactor``; None if not a schema key."""
+    """``roughness_factor`` (an API name; ``--roughness-factor`` also works) -> ``roughnessFactor``; None if not a
+    schema key."""
     name = parameter.lstrip("-").replace("-", "_")
     k = _BY_FIELD.get(name)
     return k.path if k else None

@@ -166,32 +166,32 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
     from ..inputs import read_text
 
     p = Path(path)
-    text = read_text("SPEC", p)
+    text = read_text("spec", p)
     if not text.strip():
-        raise InputError("SPEC", f"{p}: empty file (a study spec needs at least 'base' and a [ramp])")
+        raise InputError("spec", f"{p}: empty file (a study spec needs at least 'base' and a [ramp])")
     if p.suffix.lower() == ".json":
         try:
             spec = json.loads(text)
         except json.JSONDecodeError as exc:
-            raise InputError("SPEC", f"{p}: not valid JSON: {exc}") from None
+            raise InputError("spec", f"{p}: not valid JSON: {exc}") from None
     elif p.suffix in (".yaml", ".yml"):
         try:
             import yaml  # type: ignore
         except ImportError:
-            raise InputError("SPEC", f"{p}: YAML needs PyYAML (pip install pyyaml), or write the spec in TOML") from None
+            raise InputError("spec", f"{p}: YAML needs PyYAML (pip install pyyaml), or write the spec in TOML") from None
         try:
             spec = yaml.safe_load(text) or {}
         except yaml.YAMLError as exc:
-            raise InputError("SPEC", f"{p}: {exc}") from None
+            raise InputError("spec", f"{p}: {exc}") from None
     else:
         import tomllib
 
         try:
             spec = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
-            raise InputError("SPEC", f"{p}: {exc}") from None
+            raise InputError("spec", f"{p}: {exc}") from None
     if not isinstance(spec, dict):
-        raise InputError("SPEC", f"{p}: expected a table of keys (base, ramp, grid, ...), got {type(spec).__name__}")
+        raise InputError("spec", f"{p}: expected a table of keys (base, ramp, grid, ...), got {type(spec).__name__}")
     known = {"base", "directory", "np", "jobs", "ramp", "set", "grid", "points", "executor", "slurm"}
     for k in spec:
         if k not in known:
@@ -212,10 +212,10 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
     ncores = os.cpu_count() or 1
     j = jobs if jobs is not None else spec.get("jobs", max(1, ncores // np_))
     if not isinstance(j, int) or j < 1:
-        raise InputError("--jobs" if jobs is not None else "spec: jobs", f"must be an integer >= 1, got {j!r}")
+        raise InputError("jobs" if jobs is not None else "spec: jobs", f"must be an integer >= 1, got {j!r}")
     ex = executor if executor is not None else spec.get("executor", "local")
     if ex not in EXECUTORS:
-        raise InputError("--executor" if executor is not None else "spec: executor",
+        raise InputError("executor" if executor is not None else "spec: executor",
                          f"must be one of {', '.join(EXECUTORS)}, got {ex!r}")
     from .slurm import check_slurm_options
 
@@ -550,10 +550,10 @@ class PointLock:
             owner, groups = int(data["study_pid"]), list(data.get("groups", []))
             jobs = [str(j) for j in data.get("slurm_jobs", [])]
         except (OSError, ValueError, KeyError, TypeError):
-            raise InputError("SPEC", f"point {slug}: unreadable lock file {path}; make sure no solver of it runs, "
+            raise InputError("spec", f"point {slug}: unreadable lock file {path}; make sure no solver of it runs, "
                                      "then delete the file") from None
         if owner != os.getpid() and _pid_alive(owner, data.get("study_start")):
-            raise InputError("SPEC", f"point {slug} is being run by another study (pid {owner}, lock {path}); "
+            raise InputError("spec", f"point {slug} is being run by another study (pid {owner}, lock {path}); "
                                      "stop that study first")
         alive = [g for g in groups if _group_is_ours(g)]
         if alive and progress:

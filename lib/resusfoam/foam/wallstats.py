@@ -60,7 +60,7 @@ DNS_RE_TAU_180: dict[str, tuple[float, float]] = {
     "skewness": (1.0, 1.0),       # "≈ 1"
     "flatness": (4.5, 5.0),
 }
-#: fewest samples in time after --start
+#: fewest samples in time after ``start``
 MIN_SAMPLES = 8
 HISTORY_KEYWORD = "faceHistoryInterval"
 
@@ -125,13 +125,13 @@ def read_face_history(case: str | Path, patch: str | None = None, cloud: str | N
                     for f in seg.glob("*_uTau.dat"):
                         found.setdefault(f.name[: -len("_uTau.dat")], []).append(mdir)
     if not found:
-        raise InputError("CASE", f"{case}: no per-face wall-shear history (<patch>_uTau.dat under "
+        raise InputError("case", f"{case}: no per-face wall-shear history (<patch>_uTau.dat under "
                                  f"postProcessing/lagrangian): {_hint()}")
     if patch is None:
         patch = sorted(found)[0]
     elif patch not in found:
-        raise InputError("--patch", f"no wall-shear history for patch {patch!r} in {case}; "
-                                    f"history written for: {', '.join(sorted(found))}")
+        raise InputError("patch", f"no wall-shear history for patch {patch!r} in {case}; "
+                                  f"history written for: {', '.join(sorted(found))}")
     mdir = sorted(set(found[patch]))[0]
     segments = sorted((d for d in mdir.iterdir() if d.is_dir() and _float_dir(d) is not None
                        and (d / f"{patch}_uTau.dat").is_file()), key=lambda d: _float_dir(d) or 0.0)
@@ -140,14 +140,14 @@ def read_face_history(case: str | Path, patch: str | None = None, cloud: str | N
     for seg in segments:
         ff = seg / f"{patch}_faces.dat"
         if not ff.is_file():
-            raise InputError("CASE", f"{ff}: missing (written with {patch}_uTau.dat by the library)")
+            raise InputError("case", f"{ff}: missing (written with {patch}_uTau.dat by the library)")
         fr = _numeric_rows(ff, 5)
         if fr.shape[0] == 0:
-            raise InputError("CASE", f"{ff}: no face rows")
+            raise InputError("case", f"{ff}: no face rows")
         if faces is None:
             faces = fr
         elif fr.shape[0] != faces.shape[0]:
-            raise InputError("CASE", f"{ff}: {fr.shape[0]} faces, the earlier segments have {faces.shape[0]}")
+            raise InputError("case", f"{ff}: {fr.shape[0]} faces, the earlier segments have {faces.shape[0]}")
         rows = _numeric_rows(seg / f"{patch}_uTau.dat", 1 + faces.shape[0])
         start = float(_float_dir(seg) or 0.0)
         if merged is None:
@@ -156,7 +156,7 @@ def read_face_history(case: str | Path, patch: str | None = None, cloud: str | N
             merged = np.vstack([merged[merged[:, 0] <= start + 1e-12 * max(1.0, abs(start))], rows])
     assert faces is not None and merged is not None
     if merged.shape[0] == 0:
-        raise InputError("CASE", f"{mdir}: {patch}_uTau.dat has no complete rows yet (the first one is written "
+        raise InputError("case", f"{mdir}: {patch}_uTau.dat has no complete rows yet (the first one is written "
                                  f"after one {HISTORY_KEYWORD})")
     return FaceHistory(patch, merged[:, 0].copy(), merged[:, 1:].copy(), faces[:, :3].copy(), faces[:, 3].copy(),
                        faces[:, 4].copy(), mdir, [float(_float_dir(s) or 0.0) for s in segments])
@@ -293,23 +293,23 @@ def wall_stats(history: FaceHistory, nu: float, density: float | None = None, st
     if not nu > 0.0:
         raise InputError("nu", f"must be > 0, got {nu!r}")
     if normalise not in ("time", "area"):
-        raise InputError("--normalise", f"must be time or area, got {normalise!r}")
+        raise InputError("normalise", f"must be time or area, got {normalise!r}")
     t, u = history.time, history.u_tau
     if start is not None:
         if start > t[-1] or np.count_nonzero(t >= start) < MIN_SAMPLES:
-            raise InputError("--start", f"{start:g} s leaves {np.count_nonzero(t >= start)} samples (need "
-                                        f">= {MIN_SAMPLES}); the history covers {t[0]:g} to {t[-1]:g} s")
+            raise InputError("start", f"{start:g} s leaves {np.count_nonzero(t >= start)} samples (need "
+                                      f">= {MIN_SAMPLES}); the history covers {t[0]:g} to {t[-1]:g} s")
         keep = t >= start
         t, u = t[keep], u[keep]
     if t.size < MIN_SAMPLES:
-        raise InputError("CASE", f"{history.source}: {t.size} samples of {history.patch}_uTau.dat (need >= "
+        raise InputError("case", f"{history.source}: {t.size} samples of {history.patch}_uTau.dat (need >= "
                                  f"{MIN_SAMPLES}): run longer or lower {HISTORY_KEYWORD}")
     if not np.all(np.isfinite(u)) or np.any(u < 0.0):
-        raise InputError("CASE", f"{history.source}: {history.patch}_uTau.dat has negative or non-finite u*")
+        raise InputError("case", f"{history.source}: {history.patch}_uTau.dat has negative or non-finite u*")
     area = history.area / history.area.sum()
     tw = u * u                                          # kinematic wall shear [m2/s2]
     if not tw.mean() > 0.0:
-        raise InputError("CASE", f"{history.source}: u* is zero everywhere: no wall shear to analyse")
+        raise InputError("case", f"{history.source}: u* is zero everywhere: no wall shear to analyse")
     u_mean = float((u * area).sum() / t.size)
     tw_mean = float((tw * area).sum() / t.size)
     u_ref = math.sqrt(tw_mean)
@@ -471,13 +471,13 @@ def wallstats_case(case: str | Path, *, patch: str | None = None, start: float |
         fl = fc.fluid(case)
         nu, rho = fl.kinematic_viscosity, fl.density
     except InputError:
-        raise InputError("CASE", f"{case}: constant/transportProperties with nu and rhoInf needed for wall "
+        raise InputError("case", f"{case}: constant/transportProperties with nu and rhoInf needed for wall "
                                  "units") from None
     ws = wall_stats(hist, nu, rho, start=start, normalise=normalise)
     png = Path(plot) if plot else case / f"wallstats_{hist.patch}.png"
     txt = Path(snippet_out) if snippet_out else case / f"wallstats_{hist.patch}.snippet"
     from ..inputs import atomic_write
 
-    atomic_write("--plot", png, lambda tmp: plot_wallstats(ws, tmp))
-    atomic_write("--snippet", txt, lambda tmp: Path(tmp).write_text(snippet(ws)))
+    atomic_write("plot", png, lambda tmp: plot_wallstats(ws, tmp))
+    atomic_write("snippet_out", txt, lambda tmp: Path(tmp).write_text(snippet(ws)))
     return ws, png, txt
