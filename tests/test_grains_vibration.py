@@ -160,7 +160,7 @@ def test_protocol_f_max_too_low_gives_nan():
     (lambda: VibrationModel("glass", -1e-3), "diameter"),
     (lambda: VibrationModel("glass", 1e-3, gamma=0.0), "gamma"),
     (lambda: VibrationModel("glass", 1e-3, omega0_zero=-5.0), "omega0_zero"),
-    (lambda: VibrationModel("unobtainium", 1e-3), "--material"),
+    (lambda: VibrationModel("unobtainium", 1e-3), "material"),
     (lambda: Bond(contacts=0), "contacts"),
     (lambda: SteppedProtocol(grains=0), "grains"),
     (lambda: SteppedProtocol(f_step=0.0), "f_step"),

@@ -132,7 +132,7 @@ class CentrifugeModel:
         for name, attr in (("rolling_friction", "rolling_friction"), ("delta_c", "delta_c")):
             if getattr(self, attr) is None:
                 if fit is None:
-                    raise InputError(name, f"the review has no {name} for {mat.name} on "
+                    raise InputError(name, f"the review has no `{name}` for {mat.name} on "
                                            f"{self.bead_diameter * 1e6:g} um beads; give it explicitly")
                 object.__setattr__(self, attr, getattr(fit, attr))
         if self.work_of_adhesion is None:
@@ -208,7 +208,7 @@ class RampProtocol:
         require_positive("step_time", self.step_time)
         require_positive("omega_max", self.omega_max)
         if self.omega_max < self.omega_start:
-            raise InputError("omega_max", f"must be >= omega_start ({self.omega_start}), got {self.omega_max!r}")
+            raise InputError("omega_max", f"must be >= `omega_start` ({self.omega_start}), got {self.omega_max!r}")
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from ..errors import InputError, require_positive
-from ..inputs import atomic_write, check_size, csv_output, plot_output
+from ..inputs import atomic_write, check_size, csv_output, flag_aliases, plot_output
 from .centrifuge import LEVEL_EQUATION, LEVELS, SEATS, STANDARD_GRAVITY, CentrifugeModel, RampProtocol, \
     angular_velocity_ramp, min_grain_diameter
 from .materials import GRAIN_MATERIALS, grain_material
@@ -18,30 +18,11 @@ from .vibration import (DEFAULT_BETA, DEFAULT_GAMMA, DEFAULT_HAMAKER, DEFAULT_OM
                         DEFAULT_SURFACE_TENSION, REVIEW_ELASTIC_FREQUENCY, Bond, SteppedProtocol, VibrationModel,
                         elastic_frequency_scale, stepped_frequency_protocol)
 
-#: API parameter name -> CLI option, so errors raised deep inside name the option the user typed
-_VIB_OPTIONS = {
-    "diameter": "--diameters", "amplitudes": "--amplitudes", "gamma": "--gamma", "omega0_zero": "--omega0",
-    "beta": "--beta", "surface_tension": "--surface-tension", "contact_angle": "--contact-angle",
-    "hamaker": "--hamaker", "separation": "--separation", "bead_diameter": "--bead-diameter",
-    "contacts": "--contacts", "grains": "--grains", "runs": "--runs", "spread": "--spread", "f_start": "--f-start",
-    "f_step": "--f-step", "step_time": "--step-time", "f_max": "--f-max", "seed": "--seed",
-}
-_CEN_OPTIONS = {
-    "diameter": "--diameters", "bead_diameter": "--bead-diameters", "rolling_friction": "--mu-r",
-    "delta_c": "--delta-c", "work_of_adhesion": "--work-of-adhesion", "seat": "--seat", "g": "--g", "r0": "--r0",
-    "omega_start": "--omega-start", "omega_step": "--omega-step", "step_time": "--step-time",
-    "omega_max": "--omega-max", "level": "--ramp-level",
-}
-
-
-def _renamed(options: dict[str, str], fn: Callable[[], Any]) -> Any:
-    """Call ``fn``; re-raise an InputError under the CLI option's name."""
-    try:
-        return fn()
-    except InputError as exc:
-        opt = options.get(exc.parameter, exc.parameter)
-        msg = str(exc)[len(exc.parameter) + 2:]
-        raise InputError(opt, msg) from None
+#: API parameter names that differ from the dests of the options behind them (the others map by dest, see
+#: resusfoam.inputs.cli_flags), so that errors raised deep inside name the option the user typed
+_VIB_ALIASES = {"diameter": "--diameters", "omega0_zero": "--omega0"}
+_CEN_ALIASES = {"diameter": "--diameters", "bead_diameter": "--bead-diameters", "rolling_friction": "--mu-r",
+                "level": "--ramp-level"}
 
 
 def _all_positive(option: str, values: Sequence[float], allow_zero: bool = False) -> list[float]:
@@ -107,10 +88,10 @@ def _run_vibration(args: argparse.Namespace) -> int:
     mats = _material_names("--material", args.material)
     diameters = _all_positive("--diameters", args.diameters)
     amplitudes = _all_positive("--amplitudes", args.amplitudes)
-    bond = _renamed(_VIB_OPTIONS, lambda: Bond(args.surface_tension, args.contact_angle, args.hamaker,
-                                               args.separation, args.bead_diameter, args.contacts))
-    protocol = _renamed(_VIB_OPTIONS, lambda: SteppedProtocol(args.f_start, args.f_step, args.step_time, args.f_max,
-                                                              args.grains, args.runs, args.spread, args.seed))
+    bond = Bond(args.surface_tension, args.contact_angle, args.hamaker, args.separation, args.bead_diameter,
+                args.contacts)
+    protocol = SteppedProtocol(args.f_start, args.f_step, args.step_time, args.f_max, args.grains, args.runs,
+                               args.spread, args.seed)
     _check_vibration_sizes(args)
     from .plotting import VibrationCurve
 
@@ -124,8 +105,8 @@ def _run_vibration(args: argparse.Namespace) -> int:
           f"{'max wc / 6e6':>12s} {'max wc / sqrt(E/rho)/R':>22s}")
     for mat in mats:
         for d in diameters:
-            model = _renamed(_VIB_OPTIONS, lambda: VibrationModel(mat, d, args.gamma, args.omega0, args.beta, bond))
-            res = _renamed(_VIB_OPTIONS, lambda: stepped_frequency_protocol(model, amplitudes, protocol))
+            model = VibrationModel(mat, d, args.gamma, args.omega0, args.beta, bond)
+            res = stepped_frequency_protocol(model, amplitudes, protocol)
             curves.append(VibrationCurve(model, res))
             mean, std = res.omega_c_mean, res.omega_c_std
             with np.errstate(invalid="ignore"):
@@ -179,8 +160,7 @@ def _run_centrifuge(args: argparse.Namespace) -> int:
     r0 = require_positive("--r0", args.r0)
     given = _all_positive("--diameters", args.diameters) if args.diameters is not None else None
     ramp_r0 = _all_positive("--ramp-r0", args.ramp_r0) if args.ramp_r0 is not None else None
-    ramp = _renamed(_CEN_OPTIONS, lambda: RampProtocol(args.omega_start, args.omega_step, args.step_time,
-                                                       args.omega_max))
+    ramp = RampProtocol(args.omega_start, args.omega_step, args.step_time, args.omega_max)
     models: list[CentrifugeModel] = []
     dsets: list[np.ndarray] = []
     rows: list[list[Any]] = []
@@ -191,8 +171,7 @@ def _run_centrifuge(args: argparse.Namespace) -> int:
     for mat in mats:
         d = np.asarray(given if given is not None else _DEFAULT_DIAMETERS.get(mat, np.arange(3.0, 8.01, 0.5) * 1e-3))
         for b in beads:
-            model = _renamed(_CEN_OPTIONS, lambda: CentrifugeModel(mat, b, args.mu_r, args.delta_c,
-                                                                   args.work_of_adhesion, args.seat, args.g))
+            model = CentrifugeModel(mat, b, args.mu_r, args.delta_c, args.work_of_adhesion, args.seat, args.g)
             _check_seat_gap(model, d, args.seat, float(b))
             models.append(model)
             dsets.append(d)
@@ -211,8 +190,7 @@ def _run_centrifuge(args: argparse.Namespace) -> int:
                       f"{ac['adhesion'][i]:8.3f} {vc['adhesion'][i]:13.4f}")
             if ramp_r0 is not None:
                 dd, rr = np.meshgrid(d, ramp_r0, indexing="ij")
-                res = _renamed(_CEN_OPTIONS, lambda: angular_velocity_ramp(model, dd.ravel(), rr.ravel(),
-                                                                           args.ramp_level, ramp))
+                res = angular_velocity_ramp(model, dd.ravel(), rr.ravel(), args.ramp_level, ramp)
                 for k in range(res.r0.size):
                     ramp_rows.append([mat, float(b), float(res.diameter[k]), float(res.r0[k]), args.ramp_level,
                                       float(res.omega_threshold[k]), float(res.omega_c[k]), float(res.time_c[k])])
@@ -295,6 +273,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     v.add_argument("--out", default=None, metavar="CSV", help="write wc vs A and the fits to this CSV (default: none)")
     v.add_argument("--plot", default=None, metavar="PNG", help="write a wc vs A plot to this PNG (default: none)")
     v.set_defaults(func=_run_vibration)
+    flag_aliases(v, _VIB_ALIASES)
 
     c = subparsers.add_parser(
         "centrifuge", help="critical velocity of millimetre grains on a rotating rough surface (review eqs. 8-17)",
@@ -345,3 +324,4 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                    help="write a v_c^2/r0 vs Dp plot (one panel per material and bead diameter) to this PNG "
                         "(default: none)")
     c.set_defaults(func=_run_centrifuge)
+    flag_aliases(c, _CEN_ALIASES)

@@ -58,7 +58,7 @@ ABS = GrainMaterial("abs", density=1050.0, youngs_modulus=2.2e9, poisson_ratio=0
 GRAIN_MATERIALS: dict[str, GrainMaterial] = {m.name: m for m in (GLASS, STAINLESS_STEEL, ABS)}
 
 
-def grain_material(name: str | GrainMaterial, parameter: str = "--material") -> GrainMaterial:
+def grain_material(name: str | GrainMaterial, parameter: str = "material") -> GrainMaterial:
     """Look a preset up by name (``glass``, ``stainless-steel``, ``abs``); a :class:`GrainMaterial` passes through."""
     if isinstance(name, GrainMaterial):
         return name

@@ -331,7 +331,7 @@ class SteppedProtocol:
         require_positive("step_time", self.step_time)
         require_positive("f_max", self.f_max)
         if self.f_max < self.f_start:
-            raise InputError("f_max", f"must be >= f_start ({self.f_start} Hz), got {self.f_max!r}")
+            raise InputError("f_max", f"must be >= `f_start` ({self.f_start} Hz), got {self.f_max!r}")
         for name in ("grains", "runs"):
             v = getattr(self, name)
             if int(v) != v or v < 1:
