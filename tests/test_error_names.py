@@ -19,6 +19,8 @@ from resusfoam import inputs
 from resusfoam.cli import build_parser, main
 from resusfoam.errors import InputError
 
+ROOT = Path(__file__).resolve().parents[1]
+
 #: a command-line option in a message (not a path or a minus sign)
 FLAG = re.compile(r"(?<![\w/.-])--[a-z]")
 
@@ -252,3 +254,19 @@ def test_the_cli_names_the_options(tmp_path, capsys, argv, wanted):
     assert main([a.replace("{o}", str(tmp_path)) for a in argv]) == 2
     err = capsys.readouterr().err
     assert wanted in err and "`" not in err, err
+
+
+def test_case_fluid_errors_name_the_case_entry(tmp_path):
+    """A bad carrier property read from a case names the case entry, not the API's Fluid field."""
+    import shutil
+
+    from resusfoam.foam.case import fluid
+
+    case = tmp_path / "c"
+    shutil.copytree(ROOT / "cases" / "laminarCouette", case, ignore=shutil.ignore_patterns("run", "[1-9]*"))
+    tp = case / "constant" / "transportProperties"
+    tp.write_text(re.sub(r"(?m)^nu\s.*$", "nu 0;", tp.read_text()))
+    with pytest.raises(InputError) as e:
+        fluid(case)
+    assert e.value.parameter == "constant/transportProperties/nu" and "must be > 0" in str(e.value)
+    assert "Fluid" not in str(e.value)

@@ -161,7 +161,13 @@ def fluid(case: str | Path):
         if raw is not None:
             raw = getattr(raw, "value", raw)
             g = math.sqrt(sum(float(x) ** 2 for x in raw))
-    return Fluid(density=rho, kinematic_viscosity=nu, gravity=g)
+    try:
+        return Fluid(density=rho, kinematic_viscosity=nu, gravity=g)
+    except InputError as exc:   # the API name (Fluid.density) renamed to the case entry it came from
+        entry = {"Fluid.density": "carrier density (rho/rhoInf of the case)",
+                 "Fluid.kinematic_viscosity": "constant/transportProperties/nu",
+                 "Fluid.gravity": "constant/g/value"}.get(exc.parameter, exc.parameter)
+        raise InputError(entry, f"{case}: {exc.message}") from None
 
 
 def particle_density(case: str | Path, cloud: str = CLOUD_NAME) -> float:
