@@ -188,3 +188,60 @@ def test_set_calibration_writes_the_fit_into_a_case(tmp_path):
         assert getattr(p, a) == pytest.approx(getattr(p0, a)) if isinstance(getattr(p0, a), float) \
             else getattr(p, a) == getattr(p0, a), a
     assert main(["set", str(case)]) == 2          # nothing to set
+
+
+def test_burst_frequency_model_recovers_truth_on_its_own_monte_carlo() -> None:
+    """--frequency-model burst (k = c*u*^2/nu, c = 0.0104 as the fine LES measured): on run_kmc data made with
+    the same burst k (N = 10^5 per point, exposures of 1 s), the binomial fit recovers f_r and sigma inside
+    its 95 % intervals; the same data fitted with a constant k = 95 Hz instead gives a worse deviance."""
+    from resusfoam.calibrate import Dataset
+    from resusfoam.zerod.kmc import run_kmc
+
+    true = {"roughness-factor": 40.0, "adhesion-spread": 1.2}
+    mat = Material("alumina20", R, 3950.0, MAT.contact_radius, MAT.jkr_force, true["roughness-factor"], E)
+    params = KmcParams(adhesion_spread=true["adhesion-spread"], aero_cv=0.2, frequency_model="burst",
+                       burst_coefficient=0.0104)
+    u = np.array([0.15, 0.25, 0.35, 0.5, 0.7, 1.0, 1.5, 2.5])
+    n = 100_000
+    f = [run_kmc(Drive.constant(float(x), 1.0), mat, params, fluid=FLUID, particles=n, seed=7 + j,
+                 output_times=np.array([1.0]), grid_points=2).fraction_remaining[0] for j, x in enumerate(u)]
+    data = [Dataset("burst", u, np.array(f))]
+    cal = calibrate(data, Protocol("exposure", hold=1.0), model="kmc", material=mat, fluid=FLUID,
+                    fit=list(true), fix={"aero-cv": 0.2}, particles_counted=n, starts=1, band_samples=20,
+                    kmc_options=KmcParams(frequency_model="burst", burst_coefficient=0.0104))
+    for name, value in true.items():
+        lo, hi = cal.fit.profiles[name].intervals[0.95]
+        assert lo <= value <= hi, (name, lo, hi)
+    assert cal.document["model"]["frequency_model"] == "burst"
+    assert cal.document["model"]["burst_coefficient"] == pytest.approx(0.0104)
+    const = calibrate(data, Protocol("exposure", hold=1.0), model="kmc", material=mat, fluid=FLUID,
+                      fit=list(true), fix={"aero-cv": 0.2, "frequency": 95.0}, particles_counted=n, starts=1,
+                      band_samples=20)
+    assert const.fit.objective > cal.fit.objective + 10      # deviance: the wrong frequency law is detected
+
+
+def test_burst_frequency_model_cli_round_trip_and_refusals(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """CLI: burst calibration -> FIT.toml -> `resusfoam set --calibration` writes frequencyModel burst and the
+    coefficient; fitting or fixing 'frequency' with burst is refused, naming the option."""
+    import shutil
+
+    from resusfoam.foam.case import kmc_params, models
+
+    fit = tmp_path / "burst.toml"
+    base = ["calibrate", *map(str, RUNS), "--model", "kmc", *PARTICLE, "--protocol", "steps", "--hold", "1",
+            "--frequency-model", "burst", "--burst-coefficient", "0.0104", "--starts", "1"]
+    assert main([*base, "--fit", "roughness-factor,adhesion-spread", "--out", str(fit)]) == 0
+    out = capsys.readouterr().out
+    assert "unused: k = 0.0104*u*^2/nu" in out
+    doc = read_fit(fit)
+    assert doc["model"]["frequency_model"] == "burst" and doc["model"]["burst_coefficient"] == pytest.approx(0.0104)
+    case = tmp_path / "case"
+    shutil.copytree(ROOT / "cases" / "channelRANS", case, ignore=shutil.ignore_patterns("run", "polyMesh"))
+    assert main(["set", str(case), "--calibration", str(fit)]) == 0
+    p = kmc_params(models(case)[0])
+    assert p.frequency_model == "burst" and p.burst_coefficient == pytest.approx(0.0104)
+    for extra in (["--fit", "roughness-factor,frequency"], ["--fit", "roughness-factor", "--fix", "frequency=95"]):
+        assert main([*base, *extra, "--out", str(tmp_path / "bad.toml")]) == 2
+        err = capsys.readouterr().err
+        assert ("--fit" in err or "--fix" in err) and "not a parameter with --frequency-model burst" in err, err
+        assert not (tmp_path / "bad.toml").exists()

@@ -115,6 +115,12 @@ def calibrate(
         if name not in FITTABLE[model]:
             raise InputError("fit", f"unknown fit parameter {name!r} for `model` {model} "
                                       f"(choose from {', '.join(FITTABLE[model])})")
+    if model == "kmc" and kmc_options.frequency_model == "burst":
+        for name, how in (("frequency", fit), ("frequency", fix)):
+            if name in how:
+                raise InputError("fit" if how is fit else "fix",
+                                 "frequency (k) is not a parameter with `frequency_model` burst: k = "
+                                 "`burst_coefficient`·u*²/ν (give the coefficient instead)")
     if model == "kmc":
         defaults = kmc_defaults()
         defaults.update({"adhesion-spread": kmc_options.adhesion_spread, "aero-cv": kmc_options.aero_cv,
@@ -183,6 +189,8 @@ def _document(cal: Calibration, model: str, kmc: KmcParams, rnr: RnrParams, coun
         m_doc: dict[str, Any] = {"name": "kmc", "mechanism": kmc.mechanism, "lift": kmc.lift,
                                  "aero_noise": kmc.aero_noise, "frequency_model": kmc.frequency_model,
                                  "friction_coefficient": kmc.friction_coefficient}
+        if kmc.frequency_model == "burst":
+            m_doc["burst_coefficient"] = kmc.burst_coefficient
     else:
         m_doc = {"name": "rnr", "lift": rnr.lift,
                  "lever_ratio": "contact" if rnr.lever_ratio is None else rnr.lever_ratio,

@@ -123,7 +123,8 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     material = _material(args)
     fluid = Fluid(args.fluid_density, args.kinematic_viscosity, args.gravity)
     datasets = [read_dataset(p) for p in args.data]
-    kmc = KmcParams(aero_noise=args.aero_noise, mechanism=args.mechanism, lift=args.lift or "none")
+    kmc = KmcParams(aero_noise=args.aero_noise, mechanism=args.mechanism, lift=args.lift or "none",
+                    frequency_model=args.frequency_model, burst_coefficient=args.burst_coefficient)
     lever = None if str(args.lever_ratio).lower() == "contact" else float(args.lever_ratio)
     rnr = RnrParams(lift=args.lift or "hall", lever_ratio=lever)
     if "roughness-factor" not in fit and "roughness-factor" not in fix and args.model == "kmc" and args.material is None:
@@ -147,7 +148,9 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
         flag = "" if p.identifiable() else "  NOT IDENTIFIABLE"
         print(f"  {n:17s} {res.values[n]:.4g}  68% [{lo68:.4g}, {hi68:.4g}]  95% [{lo95:.4g}, {hi95:.4g}]{flag}")
     for n, v in res.values.items():
-        if res.status[n] != "fitted":
+        if n == "frequency" and args.model == "kmc" and args.frequency_model == "burst":
+            print(f"  {'frequency':17s} unused: k = {args.burst_coefficient:.4g}*u*^2/nu (--frequency-model burst)")
+        elif res.status[n] != "fitted":
             print(f"  {n:17s} {v:.4g}  ({res.status[n]})")
     ends = sorted(s["objective"] for s in res.starts)
     print(f"  {len(ends)} starts, objectives {', '.join(f'{e:.6g}' for e in ends)}")
@@ -164,7 +167,8 @@ def _command_line(args: argparse.Namespace) -> str:
     parts = ["resusfoam", "calibrate", *args.data]
     for key in ("model", "material", "radius", "density", "jkr_force", "contact_radius", "work_of_adhesion",
                 "composite_modulus", "fluid_density", "kinematic_viscosity", "gravity", "protocol", "hold",
-                "ramp_rate", "u_tau_series", "particles_counted", "mechanism", "aero_noise", "lift", "lever_ratio",
+                "ramp_rate", "u_tau_series", "particles_counted", "mechanism", "aero_noise", "frequency_model",
+                "burst_coefficient", "lift", "lever_ratio",
                 "starts", "out", "plot"):
         v = getattr(args, key, None)
         if v is not None:
@@ -255,6 +259,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     g = p.add_argument_group("model options")
     g.add_argument("--mechanism", choices=physics.MECHANISMS, default="rolling", help="KMC mechanism (default: %(default)s)")
     g.add_argument("--aero-noise", choices=AERO_NOISE, default="quenched", help="KMC noise (default: %(default)s)")
+    g.add_argument("--frequency-model", choices=("constant", "burst"), default="constant",
+                   help="KMC frequency factor: constant k [Hz] (the parameter 'frequency'), or burst: "
+                        "k = burst_coefficient*u*^2/nu, a flow property (e.g. measured by resusfoam wallstats; "
+                        "'frequency' is then unused and cannot be fitted) (default: %(default)s)")
+    g.add_argument("--burst-coefficient", type=float, default=physics.BURST_FREQUENCY_COEFFICIENT, metavar="C",
+                   help="c of k = c*u*^2/nu with --frequency-model burst [-] (default: %(default)s, Reeks & Hall)")
     g.add_argument("--lift", choices=physics.LIFT_MODELS, help="lift (default: none for kmc, hall for rnr)")
     g.add_argument("--lever-ratio", default=str(DEFAULT_LEVER_RATIO), metavar="R_OVER_A",
                    help="RnR r/a or 'contact' (default: %(default)s)")

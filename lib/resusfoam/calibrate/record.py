@@ -24,6 +24,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..materials import Material, contact_radius_from_work
+from .. import physics
 from ..physics import Fluid
 from ..zerod.kmc import KmcParams
 from ..zerod.rnr import RnrParams
@@ -162,6 +163,7 @@ def kmc_inputs(doc: Mapping[str, Any], radius: float | None = None, density: flo
     params = KmcParams(adhesion_spread=v["adhesion-spread"], aero_cv=v["aero-cv"],
                        aero_noise=str(m.get("aero_noise", "quenched")), frequency=v["frequency"],
                        frequency_model=str(m.get("frequency_model", "constant")),
+                       burst_coefficient=float(m.get("burst_coefficient", physics.BURST_FREQUENCY_COEFFICIENT)),
                        mechanism=str(m.get("mechanism", "rolling")), lift=str(m.get("lift", "none")),
                        friction_coefficient=float(m.get("friction_coefficient", 0.5)))
     return mat, fluid_of(doc), params
@@ -193,7 +195,8 @@ def rnr_inputs(doc: Mapping[str, Any], radius: float | None = None, density: flo
 def wall_resuspension_entries(doc: Mapping[str, Any], option: str = "doc") -> dict[str, str]:
     """The ``wallResuspension`` keywords of a KMC calibration, as dictionary values (SI units): contactRadius [m],
     jkrForce [N], roughnessFactor [-], adhesionSpread [-], mechanism, lift, frequencyModel, frequency [Hz],
-    aeroNoise, aeroCv [-] (what ``resusfoam set CASE --calibration FIT.toml`` writes)."""
+    aeroNoise, aeroCv [-], burstCoefficient [-] with frequencyModel burst (what ``resusfoam set CASE --calibration
+    FIT.toml`` writes)."""
     mat, _fluid, p = kmc_inputs(doc, option=option)
     return {
         "contactRadius": f"{mat.contact_radius:.10g}",
@@ -206,4 +209,5 @@ def wall_resuspension_entries(doc: Mapping[str, Any], option: str = "doc") -> di
         "frequency": f"{p.frequency:.10g}",
         "aeroNoise": p.aero_noise,
         "aeroCv": f"{p.aero_cv:.10g}",
+        **({"burstCoefficient": f"{p.burst_coefficient:.10g}"} if p.frequency_model == "burst" else {}),
     }
