@@ -155,3 +155,12 @@ def test_kill_all_from_another_thread_ends_a_step_in_a_worker(tmp_path, case):
     assert not th.is_alive()
     assert isinstance(out.get("exc"), frun.RunError)
     assert sys.exc_info() == (None, None, None)
+
+
+def test_relative_case_path(tmp_path, case, monkeypatch):
+    """A case given relative to the caller's directory (``resusfoam run rans_gauss``): the command runs in the case
+    and gets its absolute path after -case (a relative one would be resolved again from inside the case)."""
+    prog = _script(tmp_path, "where", 'echo "cwd $(pwd) args $*"\n[ -d "$2/system" ] || exit 9\n')
+    monkeypatch.chdir(case.parent)
+    frun.run_step([str(prog)], Path(case.name), "log.where", env=dict(os.environ))
+    assert (case / "log.where").read_text().strip() == f"cwd {case} args -case {case}"

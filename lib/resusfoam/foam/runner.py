@@ -144,7 +144,9 @@ class SessionRunner(BasicRunner):
     def __init__(self, argv: list[str], case: Path, log: IO[str], *, env: dict[str, str],
                  on_line: Callable[[str], None] | None = None,
                  on_spawn: Callable[[subprocess.Popen], None] | None = None) -> None:
-        # "-case" tells PyFoam where the case is (its SolutionDirectory); the process runs in it anyway
+        # "-case" tells PyFoam where the case is (its SolutionDirectory); the process runs in it anyway, so the
+        # path must be absolute (a relative one would be taken from inside the case)
+        case = Path(case).resolve()
         super().__init__(argv=list(argv) + ["-case", str(case)], silent=True, logname=None, noLog=True,
                          writeState=False)
         self.run = SessionThread(self.argv, self, cwd=case, env=env, on_spawn=on_spawn)
