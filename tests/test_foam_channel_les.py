@@ -61,13 +61,18 @@ def log_ubar(log: Path) -> tuple[np.ndarray, np.ndarray]:
     return np.array(out_t), np.array(out_u)
 
 
-@pytest.fixture(scope="module")
-def les(tmp_path_factory):
+def _allrun(tmp_path_factory, options: str) -> tuple[Path, object]:
+    """A fresh copy of cases/channelLES run with ``./Allrun OPTIONS`` (timed); (case, completed process)."""
     case = fresh_case("channelLES", tmp_path_factory.mktemp("les") / "channelLES")
     t0 = time.monotonic()
-    proc = foam("./Allrun --quick --np 2", case, timeout=900)
-    print(f"channelLES --quick --np 2: {time.monotonic() - t0:.0f} s")
+    proc = foam(f"./Allrun {options}", case, timeout=900)
+    print(f"channelLES {options}: {time.monotonic() - t0:.0f} s")
     return case, proc
+
+
+@pytest.fixture(scope="module")
+def les(tmp_path_factory):
+    return _allrun(tmp_path_factory, "--quick --np 2")
 
 
 def test_outputs(les):
@@ -122,11 +127,7 @@ def test_les_bulk_velocity_follows_ramp(les):
 def les_fine(tmp_path_factory):
     """``./Allrun --fine --quick --statistics 0.01``: the 48 x 40 x 48 mesh, the coarse developed state mapped
     onto it, 0.05 s spin-up, 0.01 s of face history at constant U0, ``resusfoam wallstats``."""
-    case = fresh_case("channelLES", tmp_path_factory.mktemp("lesfine") / "channelLES")
-    t0 = time.monotonic()
-    proc = foam("./Allrun --fine --quick --statistics 0.01", case, timeout=900)
-    print(f"channelLES --fine --quick --statistics 0.01: {time.monotonic() - t0:.0f} s")
-    return case, proc
+    return _allrun(tmp_path_factory, "--fine --quick --statistics 0.01")
 
 
 def test_fine_variant_mesh_and_mapped_state(les_fine):

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 import signal
-import sys
 import threading
 import time
 from pathlib import Path
@@ -138,9 +137,12 @@ def test_kill_all_from_another_thread_ends_a_step_in_a_worker(tmp_path, case):
     prog = _script(tmp_path, "slow", 'echo "Time = 0.1"\nsleep 300\n')
     out: dict[str, BaseException] = {}
 
+    groups: list[int] = []
+
     def work():
         try:
-            frun.run_step([str(prog)], case, "log.slow", env=dict(os.environ))
+            frun.run_step([str(prog)], case, "log.slow", env=dict(os.environ),
+                          on_spawn=lambda proc: groups.append(proc.pid))
         except BaseException as exc:  # noqa: BLE001
             out["exc"] = exc
 
@@ -154,7 +156,7 @@ def test_kill_all_from_another_thread_ends_a_step_in_a_worker(tmp_path, case):
         frun.reset()
     assert not th.is_alive()
     assert isinstance(out.get("exc"), frun.RunError)
-    assert sys.exc_info() == (None, None, None)
+    assert len(groups) == 1 and not frun.group_alive(groups[0])
 
 
 def test_relative_case_path(tmp_path, case, monkeypatch):
