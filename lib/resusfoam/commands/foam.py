@@ -6,8 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..errors import InputError, require_positive
-from ..outputs import CSV_SUFFIXES, PLOT_SUFFIXES, check_output, csv_output, plot_output
+from ..errors import InputError
+from ..outputs import CSV_SUFFIXES, PLOT_SUFFIXES, check_output
 from ..paths import case_inputs, check_paths
 from ..limits import check_size
 from .args import add_accept_unconverged, flag_aliases

@@ -38,13 +38,12 @@ import shutil
 import time
 from pathlib import Path
 
-from ..errors import InputError, RunError, RunFailure
+from ..errors import InputError, RunError
 from ..process.groups import run_step
 from . import dicts
-from .environment import foam_env, repo_root
-from .case import check_library, cloud_properties_path, control_value, route, time_dirs, velocity_file
+from .environment import foam_env
+from .case import check_library, cloud_properties_path, control_value, route, time_dirs
 from .monitor import Progress
-from .ramp import read_ramp
 
 
 def find_spin_up(case: Path) -> float:

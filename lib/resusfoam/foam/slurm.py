@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError, RunFailure
-from .run import repo_root
+from .environment import repo_root
 
 __all__ = ["SLURM_KEYS", "check_slurm_options", "job_state", "job_alive", "cancel_jobs", "submit_point",
            "DEFAULT_MPI"]
