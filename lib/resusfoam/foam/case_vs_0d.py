@@ -121,6 +121,17 @@ class Comparison:
         """First u* [m/s] where fraction ``which`` ('cfd'|'kmc'|'rnr') falls to ``level``; nan if never."""
         return u_at_fraction(self.u_tau, getattr(self, f"fraction_{which}"), level)
 
+    @property
+    def steady_shear(self) -> bool:
+        """True when u* varies by less than 1 % of its mean over the compared rows (a constant shear, e.g.
+        laminarCouette's wall): the u* at which a fraction is reached then says nothing, the time does."""
+        u = np.asarray(self.u_tau, dtype=float)
+        return bool(u.size and np.all(np.isfinite(u)) and np.mean(u) > 0 and np.ptp(u) < 0.01 * np.mean(u))
+
+    def time_at_fraction(self, which: str, level: float) -> float:
+        """First time [s] where fraction ``which`` ('cfd'|'kmc'|'rnr') falls to ``level``; nan if never."""
+        return u_at_fraction(self.time, getattr(self, f"fraction_{which}"), level)
+
 
 #: memory per KMC particle [bytes] (see resusfoam.commands.zerod)
 KMC_BYTES_PER_PARTICLE = 200
@@ -431,7 +442,13 @@ def summary(cmp: Comparison) -> str:
     lines.append(f"deviation CFD - KMC ({cmp.method}{where}): max |z| = {cmp.max_abs_z:.2f}, rms z = {cmp.rms_z:.2f}")
     if cmp.note:
         lines.append(f"note: {cmp.note}")
+    if cmp.steady_shear:
+        lines.append(f"u* steady at {float(np.mean(cmp.u_tau)):.4g} m/s: removal reported by time")
     for lev in (0.9, 0.5, 0.1):
+        if cmp.steady_shear:
+            lines.append(f"time at {int(round(100 * (1 - lev)))} % removal [s]: CFD {cmp.time_at_fraction('cfd', lev):.4g}, "
+                         f"KMC {cmp.time_at_fraction('kmc', lev):.4g}, RnR {cmp.time_at_fraction('rnr', lev):.4g}")
+            continue
         lines.append(f"u* at {int(round(100 * (1 - lev)))} % removal [m/s]: CFD {cmp.u_at_fraction('cfd', lev):.4g}, "
                      f"KMC {cmp.u_at_fraction('kmc', lev):.4g}, RnR {cmp.u_at_fraction('rnr', lev):.4g}")
     return "\n".join(lines)
