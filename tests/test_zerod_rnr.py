@@ -115,3 +115,28 @@ def test_bad_params() -> None:
         RnrParams(lever_ratio=-1.0)
     with pytest.raises(InputError, match="^adhesion: "):
         RnrParams(adhesion="gamma")
+
+
+def test_no_flow_gravity_alone_releases_the_particles_whose_adhesion_the_weight_beats() -> None:
+    """u* = 0: on a floor nothing leaves; on a vertical wall the tangential weight's moment (r/a)·m·g beats the
+    adhesion of the particles with Fa < (r/a)·m·g, which leave at once (short-term resuspension) and no other
+    does (no flow, no burst frequency); on a ceiling those with Fa < m·g fall."""
+    from scipy.special import ndtr
+    from resusfoam.physics import Fluid
+
+    m = SS70
+    mg = _weight(m)
+    sigma = 1.0
+    lever = m.mean_adhesion_force / mg          # (r/a)·m·g = the mean adhesion: half the moment of the mean
+    mu = math.log(m.mean_adhesion_force) - 0.5 * sigma**2
+    params = RnrParams(adhesion_spread=sigma, lift="none", lever_ratio=lever)
+    drive = Drive.constant(0.0, 1.0)
+    floor = run_rnr(drive, m, params, output_points=5)
+    np.testing.assert_array_equal(floor.fraction_remaining, 1.0)
+    wall = run_rnr(drive, m, params, fluid=Fluid(gravity=0.0, gravity_along=G), output_points=5)
+    expected = 1.0 - ndtr((math.log(m.mean_adhesion_force) - mu) / sigma)   # P(Fa > mean) = 1 - Phi(sigma/2)
+    np.testing.assert_allclose(wall.fraction_remaining[1:], expected, atol=2e-3)   # quadrature on 1601 nodes
+    assert 0.25 < expected < 0.35
+    np.testing.assert_allclose(wall.fraction_remaining[1:], wall.fraction_remaining[-1])  # at once, then nothing
+    ceiling = run_rnr(drive, m, params, fluid=Fluid(gravity=-G), output_points=5)
+    np.testing.assert_allclose(ceiling.fraction_remaining[1:], 1.0 - ndtr((math.log(mg) - mu) / sigma), atol=2e-3)

@@ -8,7 +8,9 @@ particle with resisting force ``fr = Fa + Fg`` is
 
     p(fr) = n·exp(-(fr - <f>)²/(2·s²)) / (½·[1 + erf((fr - <f>)/(s·√2))]),      s = cv·<f>
 
-with the burst frequency ``n = 0.00658·u*²/nu`` [Hz], and ``p = 0`` when ``<f> = 0``. The fraction still
+with the burst frequency ``n = 0.00658·u*²/nu`` [Hz], and ``p = 0`` when ``<f> = 0``. A particle whose
+resisting force the mean moment beats (``fr < <f>``) leaves at once (short-term resuspension, Reeks, Reed & Hall
+1988): with no flow that is a tangential weight beating the adhesion on a wall that is not a floor. The fraction still
 attached is ``f_R(t) = ∫ φ(Fa)·exp(-∫_0^t p dt') dFa``, computed by quadrature over ``ln Fa`` (1601 nodes on
 ±8 std) and a fine time grid (same log-linear hazard integration as the exact KMC sampler). Deterministic.
 
@@ -194,6 +196,13 @@ def run_rnr(
     fr = (fa + material.weight(fluid.gravity))[:, None]
     rate = np.asarray(rnr_rate(fr, mean_f[None, :], params.aero_cv, n[None, :]))
     h = cumulative_hazard(rate, t)
+    # short-term resuspension (Reeks, Reed & Hall 1988): a particle whose resisting force the mean moment already
+    # beats (fr < <f>) leaves at once, whatever the burst frequency -- with no flow (n = 0) that is a tangential
+    # weight that beats the adhesion on a wall that is not a floor; in a flow it is the weak tail, which the
+    # quasi-static rate would release within ~1/(n|x|) anyway
+    # (strictly: at the balance fr = <f>, within rounding, the quasi-static rate is 2n, Reeks & Hall's limit)
+    beaten = np.maximum.accumulate(fr * (1.0 + 1e-9) < mean_f[None, :], axis=1)
+    h = np.where(beaten, np.inf, h)
     f_grid = 1.0 - w @ -np.expm1(-h)  # 1 - released fraction: exactly 1 while nothing is released
     frac = np.interp(t_out, t, f_grid)
     return RnrResult(t_out, drive.u_tau_at(t_out), frac, material, fluid, params)
