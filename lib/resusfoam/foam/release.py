@@ -5,7 +5,9 @@ carrier), OpenFOAM's ``wallShearStress`` function object (``<solver> -postProces
 -time HOLD``) gives tau_w/rho on the deposit patches; u* = sqrt(|tau_w/rho|) (kinematic stress of the
 incompressible solvers). The largest u* of the spin-up is scaled by the ramp's end/start ratio (u* grows about
 linearly with the drive's speed; for a pressure drive the square root of the p0 ratio) to estimate the largest u*
-of the run, an over-estimate for turbulent walls (u* ~ U^0.9). It is compared with the constant u* at which the
+of the run, an upper bound (u* grows slower than U on a turbulent or laminar wall: table1's channel reaches
+u* 1.8 m/s at 40 m/s bulk where the check says ~7.2, and 4.45 at 110 m/s where it says ~19.8). Only the warning
+(the upper bound below the release u*) acts on it, so the bound never warns falsely. It is compared with the constant u* at which the
 0D model of the case releases 1 % within the ramp's duration (:func:`.expectation.release_threshold`): below it,
 nothing can be released and the run would only show a flat line; ``run`` warns (it does not stop).
 """
@@ -40,8 +42,9 @@ class ReleaseCheck:
             return (f"release check: u* {self.u_tau_spin_up:.3g} m/s at t = {self.at_time:g} s; the ramp starts "
                     f"from 0, so the run's largest u* is not estimated; 1 % release at {self.u_release_1pct:.3g} m/s")
         if self.release_expected:
-            return (f"release check: u* max ~{self.u_tau_max:.3g} m/s (spin-up {self.u_tau_spin_up:.3g} m/s), "
-                    f"1 % release at {self.u_release_1pct:.3g} m/s")
+            return (f"release check: u* max at most ~{self.u_tau_max:.3g} m/s (spin-up {self.u_tau_spin_up:.3g} m/s "
+                    f"scaled linearly by the ramp: an upper bound, a turbulent wall reaches less), 1 % release at "
+                    f"{self.u_release_1pct:.3g} m/s")
         return (f"warning: no release expected: u* max {self.u_tau_max:.3g} m/s (spin-up "
                 f"{self.u_tau_spin_up:.3g} m/s, scaled by the ramp), 1 % release at {self.u_release_1pct:.3g} "
                 "m/s: raise the drive (resusfoam ramp --end) or scale the case, or expect a flat curve")
