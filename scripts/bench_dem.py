@@ -10,12 +10,18 @@ Table 2 law, the grain-bead capillary bond), ``--grains`` settled 1 mm glass gra
 * ``full``: the whole bed with today's deck (skin 30 um, no sorting, the grains first in the atom lists);
 * ``trimmed``: only the beads within reach of a grain (:meth:`resusfoam.dem.beds.Bed.within_reach`, what
   ``resusfoam dem vibrate`` runs), bed frame, dt = t_c/20;
-* ``trimmed-dt10``: the same at dt = t_c/10 (what ``resusfoam dem vibrate`` runs by default);
+* ``trimmed-dt10``: the same at dt = t_c/10 (what ``resusfoam dem vibrate`` ran by default until the open deck);
+* ``open-dt10``: what ``resusfoam dem vibrate`` runs now: the trimmed beads written at the periodic images next
+  to each grain in an open box (no ghost atoms), the neighbour check every 5 steps, the capillary model's pair
+  range cut to the bridge's rupture gap (``resusfoam.dem.protocol.fast_options``), dt = t_c/10;
 * ``wiggle``: (dt = t_c/20) the trimmed bed itself moved, z_b = A (cos(w t) - 1) (``fix move variable``, lab
   frame; it starts at rest at the top of its stroke like the bed frame: the last session's ``fix move wiggle``
   started at the full speed A w, which knocked the bonded grains off and made that baseline look fast), the
   grains feel g;
 * ``wiggle-full``: the whole bed moved so.
+
+``--repeat N`` runs the variant list N times, interleaved (under a shared load the CPU time of one run varies by
+~20 %), and reports the fastest and the median run of each.
 
 Reports, per variant, CPU seconds, time steps/s, particle-steps/s (all atoms, and grains only), seconds of CPU per
 simulated second, and LIGGGHTS' own timing breakdown (Pair/Neigh/Comm/Output/Modify/Other, % of the loop), then
@@ -45,11 +51,11 @@ from resusfoam.dem.beds import Bed, get_bed  # noqa: E402
 from resusfoam.dem.cohesion import liggghts_surface_tension, liquid_content  # noqa: E402
 from resusfoam.dem.deck import Deck, Phase, render, steps_for, write_data  # noqa: E402
 from resusfoam.dem.params import BedSpec, Grains, Numerics, VibrationCase  # noqa: E402
-from resusfoam.dem.protocol import _atoms, _box, catch_plate, settle_grains  # noqa: E402
+from resusfoam.dem.protocol import _atoms, _box, _open_box, catch_plate, fast_options, settle_grains  # noqa: E402
 from resusfoam.dem.run import run_deck  # noqa: E402
 from resusfoam.signals import install_signal_handlers  # noqa: E402
 
-VARIANTS = ("old", "full", "trimmed", "trimmed-dt10", "wiggle", "wiggle-full")
+VARIANTS = ("old", "full", "trimmed", "trimmed-dt10", "open-dt10", "wiggle", "wiggle-full")
 SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 
 
@@ -94,6 +100,8 @@ def main() -> int:
                     help="variants to run; the first is the baseline of the ratios (default: old full trimmed "
                          "trimmed-dt10 wiggle)")
     ap.add_argument("--keep", default=None, help="keep the decks and logs in this directory")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run the variants this many times, interleaved; report the fastest and the median (default 1)")
     a = ap.parse_args()
     spec = BedSpec(width=a.width or None, layers=a.layers)
     case = VibrationCase(bed=spec, grains=Grains(count=a.grains), numerics=Numerics(steps_per_contact=20))
@@ -109,8 +117,9 @@ def main() -> int:
         rest = settle_grains(work, top, case)
         kept = top.within_reach(rest, case.grains.diameter)
         print(f"within reach of the {a.grains} grains: {kept.count} of {full.count} beads", flush=True)
-        rows = {}
-        for name0, nproc in [(v, p) for v in a.variants for p in a.np]:
+        rows: dict[str, list[dict]] = {}
+        plan = [(v, p) for v in dict.fromkeys(a.variants) for p in a.np]
+        for rep, (name0, nproc) in [(r, x) for r in range(a.repeat) for x in plan]:
             name = name0 if len(a.np) == 1 else f"{name0}-np{nproc}"
             bed = full if name0 in ("old", "full", "wiggle-full") else kept
             c = case if not name0.endswith("dt10") else replace(case, numerics=Numerics(steps_per_contact=10))
@@ -120,7 +129,12 @@ def main() -> int:
             if name0.startswith("wiggle"):   # room below for the bed's downward stroke
                 box = (*box[:4], box[4] - 2 * amp, box[5])
             data = f"{name}.data"
-            write_data(work / data, box, *_atoms(bed, rest, c))
+            if name0.startswith("open"):
+                images = kept.images_within_reach(rest, c.grains.diameter)
+                box = _open_box(images, rest, c)
+                write_data(work / data, box, *_atoms(images, rest, c, wrap=False))
+            else:
+                write_data(work / data, box, *_atoms(bed, rest, c))
             common = dict(box=box, data_file=data, timestep=dt, contact=c.contact, bond=c.bond,
                           liggghts_surface_tension=liggghts_surface_tension(c.bond, 1e-3, spec.bead_diameter),
                           liquid_content=liquid_content(c.bond, 1e-3, spec.bead_diameter), final_file=None,
@@ -133,6 +147,8 @@ def main() -> int:
                 deck = Deck(phases=[Phase(steps, amplitude=amp, omega=om)], **common)
             if name0 == "old":
                 deck = replace(deck, neighbor_skin=1e-4)
+            if name0.startswith("open"):
+                deck = replace(deck, **fast_options(kept, c))
             text = render(deck)
             if name0 == "old":
                 text = text.replace("atom_modify map array sort 0 0.0 first grains", "atom_modify map array")
@@ -140,18 +156,23 @@ def main() -> int:
             c0, w0 = cpu(), time.monotonic()
             run_deck(work / f"in.{name}", work, name, nproc)
             cs, w = cpu() - c0, time.monotonic() - w0
-            atoms = bed.count + a.grains
-            rows[name] = dict(wall=w, cpu=cs, steps=steps, dt=dt, atoms=atoms, per_sim=cs / a.time,
-                              br=breakdown(work / f"log.{name}"))
-            br = " ".join(f"{k} {rows[name]['br'].get(k, float('nan')):.0f}%" for k in SECTIONS)
-            print(f"{name}: {atoms} atoms, dt {dt:.3g} s, {steps} steps in {cs:.1f} s CPU ({w:.1f} s wall): "
+            atoms = (images.count if name0.startswith("open") else bed.count) + a.grains
+            row = dict(wall=w, cpu=cs, steps=steps, dt=dt, atoms=atoms, per_sim=cs / a.time,
+                       br=breakdown(work / f"log.{name}"))
+            rows.setdefault(name, []).append(row)
+            br = " ".join(f"{k} {row['br'].get(k, float('nan')):.0f}%" for k in SECTIONS)
+            print(f"[{rep + 1}/{a.repeat}] {name}: {atoms} atoms, dt {dt:.3g} s, {steps} steps in {cs:.1f} s CPU ({w:.1f} s wall): "
                   f"{steps / cs:,.0f} steps/s, {steps * atoms / cs:,.3g} particle-steps/s "
                   f"({steps * a.grains / cs:,.3g} grain-steps/s); {cs / a.time:.0f} s CPU per simulated second; "
                   f"{br}", flush=True)
         base = next(iter(rows))
-        for name, r in rows.items():
-            print(f"  {name:14s} {r['per_sim']:7.0f} s CPU per simulated second, {rows[base]['per_sim'] / r['per_sim']:5.1f}x "
-                  f"faster than {base}; wall {r['wall']:.1f} s, {rows[base]['wall'] / r['wall']:.2f}x ({base})")
+        best = {n: min(rs, key=lambda r: r["cpu"]) for n, rs in rows.items()}
+        median = {n: float(np.median([r["cpu"] for r in rs])) for n, rs in rows.items()}
+        for name, r in best.items():
+            print(f"  {name:14s} {r['per_sim']:7.0f} s CPU per simulated second (fastest of {len(rows[name])}; median "
+                  f"{median[name] / a.time:.0f}), {best[base]['per_sim'] / r['per_sim']:5.2f}x faster than {base} "
+                  f"(medians {median[base] / median[name]:.2f}x); {r['steps'] * r['atoms'] / r['cpu']:,.3g} "
+                  f"particle-steps/s; wall {r['wall']:.1f} s")
     return 0
 
 

@@ -2,6 +2,8 @@
 binomial interval, and one-line errors of ``resusfoam dem vibrate`` for bad inputs (issue 20)."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import math
 import subprocess
 import sys
@@ -53,6 +55,29 @@ def test_deck_has_table2_bed_frame_and_exclusions():
     assert "variable geff equal 9.81-90*cos(300*(step-10)*dt)" in text
     assert 'if "${nshifted} >= 5" then "jump SELF finish"' in text
     assert "timestep 1.8e-07" in text
+    assert "boundary p p fm" in text and "maxSeparationDistanceRatio scalar 1.05" in text
+    # the vibration deck's speed options (issue 20 item 7): open box, neighbour check every 5 steps, pair range
+    fast = render(replace(d, periodic=False, neighbor_every=5, max_separation_ratio=1.03))
+    assert "boundary m m fm" in fast
+    assert "neigh_modify delay 0 every 5 check yes exclude type 1 1 exclude type 2 2" in fast
+    assert "maxSeparationDistanceRatio scalar 1.03" in fast
+    with pytest.raises(InputError, match="neighbor_every"):
+        replace(d, neighbor_every=0)
+    with pytest.raises(InputError, match="max_separation_ratio"):
+        replace(d, max_separation_ratio=1.0)
+
+
+def test_separation_ratio_reaches_the_rupture_gap_of_every_pair():
+    """The capillary model's pair range (maxSeparationDistanceRatio) reaches past the bridge's rupture gap V^(1/3)
+    for the smallest beads of the bed, with the margin RUPTURE_MARGIN, and is below LIGGGHTS' usual 1.05."""
+    from resusfoam.dem.cohesion import RUPTURE_MARGIN, separation_ratio
+
+    b = Bond()
+    ratio = separation_ratio(b, 1e-3, 330e-6)
+    assert ratio == pytest.approx(1.0 + RUPTURE_MARGIN * 10e-6 / 665e-6)
+    for rb in (165e-6, 250e-6, 335e-6):   # every bead of 500 +- 2 x 85 um
+        assert (ratio - 1.0) * (500e-6 + rb) >= 1.5 * b.rupture_distance
+    assert ratio < 1.05
 
 
 def test_cohesion_mapping_reproduces_law():
@@ -148,6 +173,32 @@ def test_within_reach_keeps_every_bead_a_resting_grain_can_touch():
     # and a grain can touch nothing that was dropped: every dropped bead is farther than Rg + Rb + 0.75 mm
     dropped = rho > reach
     assert np.all(rho[dropped] > dg / 2 + 1e-3 / 2 + 0.5 * dg / 2)
+
+
+def test_images_within_reach_give_each_grain_the_same_beads_in_an_open_box():
+    """The open vibration deck (issue 20 item 7): the kept beads written at their periodic images next to each
+    grain. Every grain finds, within reach and without any periodic wrap, exactly the beads (relative positions
+    and sizes) that the periodic cell puts within reach of it by the minimum image; a grain next to a periodic
+    side gets the images across it, and a bead near two grains on opposite sides appears twice."""
+    from resusfoam.dem.beds import monolayer
+
+    bed = monolayer(BedSpec(kind="monolayer", bead_diameter=1e-3, coverage=0.5, width=16e-3, seed=4))
+    dg = 1e-3
+    rest = np.array([[0.2e-3, 8e-3, 1.5e-3], [15.8e-3, 8.3e-3, 1.5e-3], [8e-3, 15.9e-3, 1.5e-3], [8e-3, 8e-3, 1.5e-3]])
+    img = bed.images_within_reach(rest, dg)
+    reach = dg / 2 + 0.5 * dg / 2 + dg / 2
+    for p in rest:
+        d = bed.positions[:, :2] - p[:2]
+        d -= bed.width * np.round(d / bed.width)                  # minimum image in the periodic cell
+        near = np.hypot(d[:, 0], d[:, 1]) <= reach + bed.diameters / 2
+        want = sorted(zip(np.round(d[near, 0], 12), np.round(d[near, 1], 12), bed.diameters[near]))
+        e = img.positions[:, :2] - p[:2]                          # no wrap in the open box
+        mine = np.hypot(e[:, 0], e[:, 1]) <= reach + img.diameters / 2
+        got = sorted(zip(np.round(e[mine, 0], 12), np.round(e[mine, 1], 12), img.diameters[mine]))
+        assert got == want and len(want) > 0
+    assert img.positions[:, 0].min() < 0 and img.positions[:, 0].max() > bed.width   # images across the sides
+    assert img.positions[:, 1].max() > bed.width
+    assert img.count > bed.within_reach(rest, dg).count                             # grains 1 and 2 share beads
 
 
 def test_lattice_monolayer_reaches_the_review_coverages_without_overlap():

@@ -159,12 +159,13 @@ def test_cli_vibrate_writes_csv_and_plot(tmp_path, bed_cache, bed):
 
 def test_trimmed_bed_gives_the_same_forces_at_rest_and_the_same_omega_c(tmp_path, bed):
     """Bed trimming (issue 20 item 7): the beads out of reach of every grain (Bed.within_reach) exert no force on
-    a resting grain: the grain forces in LIGGGHTS on the trimmed and the full bed agree to round-off; and a dry
-    ladder gives the same omega_c with and without the trim (same seed)."""
+    a resting grain: the grain forces in LIGGGHTS on the trimmed and the full bed agree to round-off, and so do
+    those of the open deck (the kept beads at their periodic images, no periodic box, the speed options of
+    dem vibrate); and a dry ladder gives the same omega_c with and without the trim (same seed)."""
     from resusfoam.dem.cohesion import liggghts_surface_tension, liquid_content
     from resusfoam.dem.deck import Deck, Phase, render, write_data
     from resusfoam.dem.dumps import read_last
-    from resusfoam.dem.protocol import _atoms, _box, catch_plate, settle_grains
+    from resusfoam.dem.protocol import _atoms, _box, _open_box, catch_plate, fast_options, settle_grains
     from resusfoam.dem.run import run_deck
 
     case = VibrationCase(bed=SMALL, grains=Grains(count=3), seed=4)
@@ -172,15 +173,18 @@ def test_trimmed_bed_gives_the_same_forces_at_rest_and_the_same_omega_c(tmp_path
     rest = settle_grains(tmp_path, top, case)
     kept = top.within_reach(rest, case.grains.diameter)
     assert kept.count < top.count
+    images = kept.images_within_reach(rest, case.grains.diameter)   # the open deck of dem vibrate
     forces = {}
-    for name, b in (("full", bed), ("kept", kept)):
-        box = _box(bed, case)
-        write_data(tmp_path / f"{name}.data", box, *_atoms(b, rest, case))
+    for name, b in (("full", bed), ("kept", kept), ("open", images)):
+        box = _open_box(b, rest, case) if b is images else _box(bed, case)
+        write_data(tmp_path / f"{name}.data", box, *_atoms(b, rest, case, wrap=b is not images))
         deck = Deck(box=box, data_file=f"{name}.data", timestep=case.timestep, contact=case.contact, bond=case.bond,
                     liggghts_surface_tension=liggghts_surface_tension(case.bond, 1e-3, 500e-6),
                     liquid_content=liquid_content(case.bond, 1e-3, 500e-6), final_file=None, gravity=0.0,
-                    catch=catch_plate(b, case) if b is kept else None,
-                    phases=[Phase(0, post="write_dump grains custom forces.dump id fx fy fz modify sort id")])
+                    catch=catch_plate(b, case) if b is not bed else None,
+                    phases=[Phase(1, pre="unfix integr",
+                                  post="write_dump grains custom forces.dump id fx fy fz modify sort id")],
+                    **(fast_options(kept, case) if b is images else {}))
         (tmp_path / f"in.{name}").write_text(render(deck))
         run_deck(tmp_path / f"in.{name}", tmp_path, name)
         fr = read_last(tmp_path / "forces.dump")
@@ -188,6 +192,10 @@ def test_trimmed_bed_gives_the_same_forces_at_rest_and_the_same_omega_c(tmp_path
     weight = case.grains.mass * 9.81
     assert np.all(np.abs(forces["full"][:, 2]) > 0.5 * weight)   # no gravity: the contacts and bonds act
     assert np.allclose(forces["kept"], forces["full"], rtol=0, atol=1e-9 * weight)
+    # the forces of step 1 with the grains held (not integrated), not those of the setup: at the setup of a
+    # periodic deck LIGGGHTS computes a bridge across a periodic side with the ghost bead's liquid content not yet
+    # sent (0.4 % off in one bridge here); from step 1 on it agrees with the open deck to 1e-8 of the bond force
+    assert np.allclose(forces["open"], forces["full"], rtol=0, atol=1e-6 * weight)
     c = VibrationCase(bed=SMALL, grains=Grains(count=6), bond=DRY, numerics=FAST, seed=5,
                       protocol=VibrationProtocol(amplitude=5e-4, gamma_start=0.8, gamma_max=4.0, ratio=1.15,
                                                  periods=2, settle_time=0.05))

@@ -119,6 +119,29 @@ class Bed:
         keep = rho <= rg + self.diameters / 2.0 + extra
         return Bed(self.spec, self.width, self.positions[keep], self.diameters[keep], self.plate)
 
+    def images_within_reach(self, rest: np.ndarray, grain_diameter: float, fraction: float = 0.5,
+                            margin: float | None = None) -> "Bed":
+        """The beads a grain resting at one of ``rest`` can touch (the rule of :meth:`within_reach`), each at the
+        periodic image(s) next to that grain: the positions are unwrapped (x, y may lie outside [0, width)), and a
+        bead within reach of two grains on either side of a periodic side appears twice. Written so, the bed needs
+        no periodic box (``Deck.periodic = False``): every grain meets the same beads at the same places as in the
+        periodic cell, and LIGGGHTS has no ghost atoms to exchange every step."""
+        rg = grain_diameter / 2.0
+        extra = fraction * rg + (rg if margin is None else margin)
+        rest_xy = np.asarray(rest, float)[:, :2] % self.width
+        base = self.positions[:, :2] % self.width
+        shifts = np.array([(i, j) for i in (-1, 0, 1) for j in (-1, 0, 1)], float) * self.width
+        reach = rg + self.diameters / 2.0 + extra
+        keep = set()
+        for s in shifts:
+            d = base[:, None, :] + s - rest_xy[None, :, :]
+            near = np.sqrt((d * d).sum(axis=2)).min(axis=1) <= reach
+            keep.update((int(k), float(s[0]), float(s[1])) for k in np.flatnonzero(near))
+        idx = np.array([k for k, _, _ in sorted(keep)], dtype=int)
+        sh = np.array([(sx, sy, 0.0) for _, sx, sy in sorted(keep)]).reshape(-1, 3)
+        pos = np.column_stack([base[idx], self.positions[idx, 2]]) + sh
+        return Bed(self.spec, self.width, pos, self.diameters[idx], self.plate)
+
     def save(self, path: Path) -> None:
         np.savez(path, positions=self.positions, diameters=self.diameters, width=self.width, plate=self.plate,
                  spec=json.dumps(asdict(self.spec)), version=BED_VERSION)

@@ -79,3 +79,17 @@ def liggghts_surface_tension(bond: Bond, grain_diameter: float, bead_diameter: f
     r_eff = grain_diameter * bead_diameter / (2.0 * (grain_diameter + bead_diameter))
     return bond.pull_off_force(grain_diameter, bead_diameter) / washino_peak_per_tension(
         r_eff, bond.rupture_distance**3)
+
+
+#: margin on the rupture gap in :func:`separation_ratio` (the bridge volume, hence its rupture gap V^(1/3), varies
+#: with the bead size, +5 % for the largest beads of 500 +- 85 um, and with the liquid LIGGGHTS moves at a rupture)
+RUPTURE_MARGIN = 2.0
+
+
+def separation_ratio(bond: Bond, grain_diameter: float, smallest_bead_diameter: float) -> float:
+    """``maxSeparationDistanceRatio`` (LIGGGHTS' ``contact_distance_factor``) for grain-bead bridges: the capillary
+    force of a pair is evaluated while its centre distance is below this multiple of the radius sum, so it must
+    reach the rupture gap d = ``bond.rupture_distance`` of the closest-sized pair: 1 + RUPTURE_MARGIN d /
+    (Rg + Rb,min). Pairs farther apart cost a model call each step for no force (1.03 for 1 mm grains on
+    500 +- 85 um beads, against LIGGGHTS examples' 1.05)."""
+    return 1.0 + RUPTURE_MARGIN * bond.rupture_distance / (0.5 * (grain_diameter + smallest_bead_diameter))

@@ -34,6 +34,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..errors import InputError
 from .params import GRAVITY, Bond, ContactLaw
 
 BED_TYPE = 1
@@ -96,6 +97,16 @@ class Deck:
         starting at rest at the top of the stroke like the bed frame; the benchmark's baseline only,
         the grains then feel plain gravity and the phases' amplitudes must be 0).
     thermo_every: steps between thermo lines.
+    periodic: True: the box is periodic in x and y (``boundary p p fm``); False: open in x and y (``boundary m m
+        fm``, shrink-wrapped with the data file's box as its minimum) for a bed whose beads are written at every
+        periodic image a grain can reach (:meth:`resusfoam.dem.beds.Bed.images_within_reach`): the same contacts,
+        without ghost atoms to send every step (bench_dem.py).
+    neighbor_every: steps between two checks whether the neighbour lists must be rebuilt (``neigh_modify every N
+        check yes``; a rebuild happens once an atom has moved half the skin). 1 checks every step; a grain must
+        then move less than skin/2 in N steps (skin 30 um, dt 0.36 us, N = 5: 8 m/s, ~10x the bed's peak speed A w).
+    max_separation_ratio: ``maxSeparationDistanceRatio`` of the capillary model: pairs are evaluated out to this
+        multiple of the radius sum (LIGGGHTS' ``contact_distance_factor``); it must reach past the bridge's rupture
+        gap (:func:`resusfoam.dem.cohesion.separation_ratio`).
     """
 
     box: tuple[float, float, float, float, float, float]
@@ -120,6 +131,17 @@ class Deck:
     thermo_every: int = 100000
     extra: str = ""
     wiggle: tuple[float, float] | None = None
+    periodic: bool = True
+    neighbor_every: int = 1
+    max_separation_ratio: float = 1.05
+
+
+    def __post_init__(self) -> None:
+        if isinstance(self.neighbor_every, bool) or int(self.neighbor_every) != self.neighbor_every \
+                or self.neighbor_every < 1:
+            raise InputError("neighbor_every", f"must be an integer >= 1, got {self.neighbor_every!r}")
+        if not 1.0 < self.max_separation_ratio <= 2.0:
+            raise InputError("max_separation_ratio", f"must lie in (1, 2], got {self.max_separation_ratio!r}")
 
 
 def _pairs(value: float, n: int = 2) -> str:
@@ -138,7 +160,9 @@ def render(deck: Deck) -> str:
         # the grains first in the atom lists (fix nve/sphere and the other grain-only fixes loop over them only);
         # no spatial sorting (the bed is frozen)
         "atom_modify map array sort 0 0.0" + (f" first grains" if deck.integrate == "grains" else ""),
-        "boundary p p fm",   # z: fixed bottom, shrink-wrapped top (a grain flung high is never lost)
+        # z: fixed bottom, shrink-wrapped top (a grain flung high is never lost); x, y periodic, or open and
+        # shrink-wrapped for a bed written at its periodic images
+        "boundary p p fm" if deck.periodic else "boundary m m fm",
         "newton off",
         "communicate single vel yes",
         "units si",
@@ -147,7 +171,8 @@ def render(deck: Deck) -> str:
         f"region box block {xlo:.10g} {xhi:.10g} {ylo:.10g} {yhi:.10g} {zlo:.10g} {zhi:.10g} units box",
         f"read_data {deck.data_file}",
         f"neighbor {deck.neighbor_skin:.6g} bin",
-        f"neigh_modify delay 0 {excl}".rstrip(),
+        (f"neigh_modify delay 0 " + (f"every {deck.neighbor_every} check yes " if deck.neighbor_every > 1 else "")
+         + excl).rstrip(),
         "# Table 2: kn, kt, b_n, b_t = 0.4 b_n, friction, rolling resistance",
         f"fix m1 all property/global kn peratomtypepair 2 {_pairs(c.kn)}",
         f"fix m2 all property/global kt peratomtypepair 2 {_pairs(c.kt)}",
@@ -169,7 +194,7 @@ def render(deck: Deck) -> str:
             "fix c3 all property/global fluidViscosity scalar 0.0",
             "fix c4 all property/global contactAngle peratomtype 0.0 0.0",
             "fix c5 all property/global minSeparationDistanceRatio scalar 1.01",
-            "fix c6 all property/global maxSeparationDistanceRatio scalar 1.05",
+            f"fix c6 all property/global maxSeparationDistanceRatio scalar {deck.max_separation_ratio:.6g}",
         ]
         pair = f"pair_style gran {model} cohesion washino/capillary/viscous{rolling} absolute_damping on"
     else:

@@ -24,11 +24,12 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..errors import RunFailure
 from ..process.groups import children_cpu
 from .beds import Bed
-from .cohesion import liggghts_surface_tension, liquid_content
+from .cohesion import liggghts_surface_tension, liquid_content, separation_ratio
 from .deck import BED_TYPE, GRAIN_TYPE, Deck, Phase, render, steps_for, write_data
 from .detect import DEFAULT_FRACTION, critical_frequency as _critical, first_moved, stop_count
 from .dumps import read_frames, read_last
@@ -74,20 +75,40 @@ class RunResult:
         return np.array([int(np.sum((ms >= 0) & (ms <= i))) for i in k])
 
 
-def _atoms(bed: Bed, grain_xyz: np.ndarray, case: VibrationCase) -> tuple[np.ndarray, ...]:
+def _atoms(bed: Bed, grain_xyz: np.ndarray, case: VibrationCase, wrap: bool = True) -> tuple[np.ndarray, ...]:
     nb, ng = bed.count, len(grain_xyz)
     types = np.concatenate([np.full(nb, BED_TYPE), np.full(ng, GRAIN_TYPE)])
     diam = np.concatenate([bed.diameters, np.full(ng, case.grains.diameter)])
     rho = np.concatenate([np.full(nb, 2500.0), np.full(ng, case.grains.material.density)])
     pos = np.vstack([bed.positions, grain_xyz])
-    pos[:, :2] %= bed.width
+    if wrap:
+        pos[:, :2] %= bed.width
     return types, diam, rho, pos
+
+
+def _open_box(images: Bed, grain_xyz: np.ndarray, case: VibrationCase) -> tuple[float, ...]:
+    """Box of an open (non-periodic in x, y) deck holding the bead ``images`` and the grains, one grain diameter
+    of room around them (LIGGGHTS shrink-wraps it further if a grain that has moved wanders off)."""
+    r = np.concatenate([images.diameters / 2, np.full(len(grain_xyz), case.grains.radius)])
+    xy = np.vstack([images.positions[:, :2], np.asarray(grain_xyz)[:, :2]])
+    lo, hi = (xy - r[:, None]).min(axis=0) - case.grains.diameter, (xy + r[:, None]).max(axis=0) + case.grains.diameter
+    _, _, _, _, zlo, zhi = _box(images, case)
+    return (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]), zlo, zhi)
 
 
 def _box(bed: Bed, case: VibrationCase) -> tuple[float, ...]:
     zlo = float(min(bed.plate, np.min(bed.positions[:, 2] - bed.diameters / 2))) - 1e-4
     zhi = bed.top + case.grains.diameter * 60  # room for hops; the deck also shrink-wraps the top
     return (0.0, bed.width, 0.0, bed.width, zlo, zhi)
+
+
+def fast_options(bed: Bed, case: VibrationCase, periodic: bool = False) -> dict:
+    """The vibration deck's speed options (issue 20 item 7, scripts/bench_dem.py): an open box for a bed written
+    at its periodic images (``periodic``), the neighbour check every 5 steps, and the capillary model's pair range
+    cut to the bridge's rupture gap (:func:`resusfoam.dem.cohesion.separation_ratio`)."""
+    ratio = separation_ratio(case.bond, case.grains.diameter, float(bed.diameters.min())) \
+        if case.bond.cohesive else 1.05
+    return dict(periodic=periodic, neighbor_every=5, max_separation_ratio=ratio)
 
 
 def catch_plate(bed: Bed, case: VibrationCase) -> float | None:
@@ -164,8 +185,13 @@ def run_vibration(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 
                             label=f"step {k}: omega {w:.6g} rad/s, Gamma {p.amplitude * w * w / 9.81:.4g}",
                             stop_moved=stop))
     dump_every = max(1, int(2 * math.pi / omegas[-1] / dt / case.numerics.samples_per_period))
-    box = _box(bed, case)
-    write_data(workdir / "vibrate.data", box, *_atoms(bed, rest, case))
+    if trim:   # the kept beads at the periodic images next to each grain, in an open box (no ghost atoms)
+        images = bed.images_within_reach(rest, case.grains.diameter, fraction)
+        box = _open_box(images, rest, case)
+        write_data(workdir / "vibrate.data", box, *_atoms(images, rest, case, wrap=False))
+    else:
+        box = _box(bed, case)
+        write_data(workdir / "vibrate.data", box, *_atoms(bed, rest, case))
     bond = case.bond
     threshold = fraction * case.grains.radius
     deck = Deck(box=box, data_file="vibrate.data", timestep=dt, contact=case.contact, bond=bond,
@@ -173,7 +199,8 @@ def run_vibration(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 
                 liquid_content=liquid_content(bond, case.grains.diameter, bed.spec.bead_diameter),
                 plate=bed.plate if bed.spec.kind == "monolayer" else None, catch=catch_plate(bed, case) if trim else None,
                 phases=phases, dump_every=dump_every,
-                dump_file="grains.dump", final_file=None, displacement_threshold=threshold, thermo_every=10**8)
+                dump_file="grains.dump", final_file=None, displacement_threshold=threshold, thermo_every=10**8,
+                **fast_options(bed, case, periodic=not trim))
     (workdir / "in.vibrate").write_text(render(deck))
     run_deck(workdir / "in.vibrate", workdir, "vibrate", np_ranks)
     frames = read_frames(workdir / "grains.dump")
@@ -190,12 +217,14 @@ def run_vibration(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 
     idx = np.where((first >= 0) & (idx < 0), 0, idx)
     steps_run = int(np.searchsorted(ladder_start, steps[-1], side="left"))
     xyz = np.stack([np.array([f["x"], f["y"], f["z"]]).T for f in frames])
-    # overlaps with the beads LIGGGHTS had, over all frames; and with the full bed up to each grain's first move
+    # overlaps with the beads LIGGGHTS had (the images in the open box), over all frames; and with the full bed
+    # up to each grain's first move
     # (a kept-bead trim that missed a bead within reach would show there)
     pre = xyz.copy()
     late = (first[None, :] >= 0) & (steps[:, None] > first[None, :])
     pre[late, 2] = full.top + 1.0
-    ovl = max(max_overlap(bed, xyz, case.grains.radius), max_overlap(full, pre, case.grains.radius))
+    ovl = max(max_overlap(images, xyz, case.grains.radius, periodic=False) if trim else
+              max_overlap(bed, xyz, case.grains.radius), max_overlap(full, pre, case.grains.radius))
     wall, cpu = time.monotonic() - t0, children_cpu() - c0
     res = RunResult(p.amplitude, omegas, idx.astype(int), steps_run, np.asarray(rest), ovl / case.grains.radius,
                     int(steps[-1]), dt, wall, cpu)
@@ -206,11 +235,17 @@ def run_vibration(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 
     return res
 
 
-def max_overlap(bed: Bed, xyz: np.ndarray, radius: float) -> float:
-    """Largest grain-bead overlap (m) over frames ``xyz`` (n_frames x n_grains x 3) of grains of ``radius``."""
-    tree, zshift = bed.tree()
+def max_overlap(bed: Bed, xyz: np.ndarray, radius: float, periodic: bool = True) -> float:
+    """Largest grain-bead overlap (m) over frames ``xyz`` (n_frames x n_grains x 3) of grains of ``radius``;
+    ``periodic`` False for a bed written at its images in an open box (:meth:`Bed.images_within_reach`)."""
+    if periodic:
+        tree, zshift = bed.tree()
+    else:
+        zshift = 0.0
+        tree = cKDTree(bed.positions)
     pts = xyz.reshape(-1, 3) + np.array([0.0, 0.0, zshift])
-    pts[:, :2] %= bed.width
+    if periodic:
+        pts[:, :2] %= bed.width
     reach = radius + float(bed.diameters.max()) / 2
     near = tree.query_ball_point(pts, reach)
     worst = 0.0
@@ -219,7 +254,8 @@ def max_overlap(bed: Bed, xyz: np.ndarray, radius: float) -> float:
         if not js:
             continue
         d = bp[js] + np.array([0.0, 0.0, zshift]) - pts[i]
-        d[:, :2] -= bed.width * np.round(d[:, :2] / bed.width)
+        if periodic:
+            d[:, :2] -= bed.width * np.round(d[:, :2] / bed.width)
         gap = np.linalg.norm(d, axis=1) - radius - bed.diameters[js] / 2
         worst = max(worst, float(-gap.min()))
     return worst
