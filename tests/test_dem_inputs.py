@@ -58,7 +58,10 @@ def test_deck_has_table2_bed_frame_and_exclusions():
     assert "boundary p p fm" in text and "maxSeparationDistanceRatio scalar 1.05" in text
     # the vibration deck's speed options (issue 20 item 7): open box, neighbour check every 5 steps, pair range
     fast = render(replace(d, periodic=False, neighbor_every=5, max_separation_ratio=1.03))
-    assert "boundary m m fm" in fast
+    assert "boundary f f fm" in fast
+    assert "fix side0 grains wall/gran model hooke/stiffness tangential history rolling_friction cdt primitive type 1 " \
+           "xplane 0 absolute_damping on" in fast and "yplane 1 absolute_damping on" in fast
+    assert "side0" not in text
     assert "neigh_modify delay 0 every 5 check yes exclude type 1 1 exclude type 2 2" in fast
     assert "maxSeparationDistanceRatio scalar 1.03" in fast
     with pytest.raises(InputError, match="neighbor_every"):

@@ -97,10 +97,11 @@ class Deck:
         starting at rest at the top of the stroke like the bed frame; the benchmark's baseline only,
         the grains then feel plain gravity and the phases' amplitudes must be 0).
     thermo_every: steps between thermo lines.
-    periodic: True: the box is periodic in x and y (``boundary p p fm``); False: open in x and y (``boundary m m
-        fm``, shrink-wrapped with the data file's box as its minimum) for a bed whose beads are written at every
-        periodic image a grain can reach (:meth:`resusfoam.dem.beds.Bed.images_within_reach`): the same contacts,
-        without ghost atoms to send every step (bench_dem.py).
+    periodic: True: the box is periodic in x and y (``boundary p p fm``); False: open in x and y (``boundary f f
+        fm``, the deck's box, with frictional side walls for the moving atoms) for a bed whose beads are
+        written at every periodic image a grain can reach (:meth:`resusfoam.dem.beds.Bed.images_within_reach`):
+        the same contacts, without ghost atoms to send every step (bench_dem.py). The sides lie one grain
+        diameter beyond the outermost bead image: only a grain that has already moved reaches them.
     neighbor_every: steps between two checks whether the neighbour lists must be rebuilt (``neigh_modify every N
         check yes``; a rebuild happens once an atom has moved half the skin). 1 checks every step; a grain must
         then move less than skin/2 in N steps (skin 30 um, dt 0.36 us, N = 5: 8 m/s, ~10x the bed's peak speed A w).
@@ -160,9 +161,9 @@ def render(deck: Deck) -> str:
         # the grains first in the atom lists (fix nve/sphere and the other grain-only fixes loop over them only);
         # no spatial sorting (the bed is frozen)
         "atom_modify map array sort 0 0.0" + (f" first grains" if deck.integrate == "grains" else ""),
-        # z: fixed bottom, shrink-wrapped top (a grain flung high is never lost); x, y periodic, or open and
-        # shrink-wrapped for a bed written at its periodic images
-        "boundary p p fm" if deck.periodic else "boundary m m fm",
+        # z: fixed bottom, shrink-wrapped top (a grain flung high is never lost); x, y periodic, or fixed sides
+        # (with side walls for the grains, below) for a bed written at its periodic images
+        "boundary p p fm" if deck.periodic else "boundary f f fm",
         "newton off",
         "communicate single vel yes",
         "units si",
@@ -208,6 +209,13 @@ def render(deck: Deck) -> str:
     if deck.catch is not None:
         L.append(f"fix catch grains wall/gran {model}{rolling} primitive type {BED_TYPE} zplane "
                  f"{deck.catch:.10g} absolute_damping on")
+    if not deck.periodic:
+        # open deck: a grain that has moved and wandered off meets frictional side walls at the box sides (a
+        # shrink-wrapped side would follow a flung grain and LIGGGHTS' bins would grow with the box: 100x slower
+        # at A = 4 mm; the Debian build has no fix wall/reflect)
+        for k, (axis, pos) in enumerate((("xplane", xlo), ("xplane", xhi), ("yplane", ylo), ("yplane", yhi))):
+            L.append(f"fix side{k} {moving} wall/gran {model}{rolling} primitive type {BED_TYPE} {axis} "
+                     f"{pos:.10g} absolute_damping on")
     L.append(f"fix integr {moving} nve/sphere")
     if deck.viscous > 0:
         L.append(f"fix drag {moving} viscous {deck.viscous:.10g}")

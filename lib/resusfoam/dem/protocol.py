@@ -88,7 +88,7 @@ def _atoms(bed: Bed, grain_xyz: np.ndarray, case: VibrationCase, wrap: bool = Tr
 
 def _open_box(images: Bed, grain_xyz: np.ndarray, case: VibrationCase) -> tuple[float, ...]:
     """Box of an open (non-periodic in x, y) deck holding the bead ``images`` and the grains, one grain diameter
-    of room around them (LIGGGHTS shrink-wraps it further if a grain that has moved wanders off)."""
+    of room around them (its sides reflect a grain that has moved and wandered off, ``Deck.periodic``)."""
     r = np.concatenate([images.diameters / 2, np.full(len(grain_xyz), case.grains.radius)])
     xy = np.vstack([images.positions[:, :2], np.asarray(grain_xyz)[:, :2]])
     lo, hi = (xy - r[:, None]).min(axis=0) - case.grains.diameter, (xy + r[:, None]).max(axis=0) + case.grains.diameter
