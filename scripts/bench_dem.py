@@ -12,7 +12,7 @@ Table 2 law, the grain-bead capillary bond), ``--grains`` settled 1 mm glass gra
   ``resusfoam dem vibrate`` runs), bed frame, dt = t_c/20;
 * ``trimmed-dt10``: the same at dt = t_c/10 (what ``resusfoam dem vibrate`` ran by default until the open deck);
 * ``open-dt10``: what ``resusfoam dem vibrate`` runs now: the trimmed beads written at the periodic images next
-  to each grain in an open box (no ghost atoms), the neighbour check every 5 steps, the capillary model's pair
+  to each grain in a box with fixed sides (no ghost atoms; grains-only side walls), the neighbour check every 5 steps, the capillary model's pair
   range cut to the bridge's rupture gap (``resusfoam.dem.protocol.fast_options``), dt = t_c/10;
 * ``wiggle``: (dt = t_c/20) the trimmed bed itself moved, z_b = A (cos(w t) - 1) (``fix move variable``, lab
   frame; it starts at rest at the top of its stroke like the bed frame: the last session's ``fix move wiggle``
@@ -96,9 +96,9 @@ def main() -> int:
     ap.add_argument("--np", type=int, nargs="+", default=[1], help="MPI ranks, one or several (default 1)")
     ap.add_argument("--tile", type=int, default=1, help="tile the bed N x N (default 1)")
     ap.add_argument("--bed-cache", default=None, help="bed cache directory (default: a temporary one)")
-    ap.add_argument("--variants", nargs="+", default=["old", "full", "trimmed", "trimmed-dt10", "wiggle"], choices=VARIANTS,
-                    help="variants to run; the first is the baseline of the ratios (default: old full trimmed "
-                         "trimmed-dt10 wiggle)")
+    ap.add_argument("--variants", nargs="+", default=["old", "full", "trimmed", "trimmed-dt10", "open-dt10", "wiggle"],
+                    choices=VARIANTS, help="variants to run; the first is the baseline of the ratios (default: old full "
+                                           "trimmed trimmed-dt10 open-dt10 wiggle)")
     ap.add_argument("--keep", default=None, help="keep the decks and logs in this directory")
     ap.add_argument("--repeat", type=int, default=1,
                     help="run the variants this many times, interleaved; report the fastest and the median (default 1)")
