@@ -54,3 +54,98 @@ def plot_vibration(path: Path, rows: Sequence[dict[str, Any]], grains: Grains, b
     fig.tight_layout()
     atomic_write("--plot", path, lambda p: fig.savefig(p, dpi=120, format=Path(path).suffix.lstrip(".") or "png"))
     plt.close(fig)
+
+
+# ------------------------------------------------------------------ the DEM study's plots (resusfoam.dem.sweep)
+def _f(v: Any) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def _bars(rows: Sequence[dict[str, Any]]) -> tuple[list[float], list[list[float]]]:
+    """omega_c and its asymmetric error bars (an open interval end draws no bar on that side)."""
+    w = [_f(r["omega_c"]) for r in rows]
+    lo = [max(0.0, x - _f(r["lower"])) if math.isfinite(_f(r["lower"])) else 0.0 for x, r in zip(w, rows)]
+    hi = [_f(r["upper"]) - x if math.isfinite(_f(r["upper"])) else 0.0 for x, r in zip(w, rows)]
+    return w, [lo, hi]
+
+
+def _save(fig, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    from ..outputs import atomic_write
+
+    fig.tight_layout()
+    atomic_write("--plot", path, lambda p: fig.savefig(p, dpi=110, format=Path(path).suffix.lstrip(".") or "png"))
+    plt.close(fig)
+
+
+def plot_points(path: Path, rows: Sequence[dict[str, Any]]) -> None:
+    """omega_c(A) of every point of a DEM study (rows of its omega.csv), one series per point."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for k, pt in enumerate(dict.fromkeys(r["point"] for r in rows)):
+        rs = sorted([r for r in rows if r["point"] == pt], key=lambda r: _f(r["amplitude"]))
+        w, e = _bars(rs)
+        ax.errorbar([_f(r["amplitude"]) * 1e3 for r in rs], w, yerr=e, marker="o", capsize=3, label=pt)
+    ax.set_xlabel("amplitude A (mm)")
+    ax.set_ylabel(r"critical frequency $\omega_c$ (rad/s)")
+    ax.legend(fontsize=6)
+    _save(fig, path)
+
+
+def plot_size_ratios(path: Path, rows: Sequence[dict[str, Any]]) -> None:
+    """Fig. 8 analogue: omega_c(A) per size ratio d/D, one panel per coverage (rows of the study's omega.csv)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    thetas = sorted({_f(r["coverage"]) for r in rows})
+    fig, axes = plt.subplots(1, len(thetas), figsize=(4.5 * len(thetas), 4), sharey=True, squeeze=False)
+    for ax, theta in zip(axes[0], thetas):
+        for k, ratio in enumerate(sorted({round(_f(r["size_ratio"]), 6) for r in rows})):
+            rs = sorted([r for r in rows if _f(r["coverage"]) == theta and round(_f(r["size_ratio"]), 6) == ratio],
+                        key=lambda r: _f(r["amplitude"]))
+            if not rs:
+                continue
+            w, e = _bars(rs)
+            ax.errorbar([_f(r["amplitude"]) * 1e3 + 0.06 * k for r in rs], w, yerr=e, marker="o", capsize=3,
+                        label=f"d/D = {ratio:g}")
+        ax.set_title(f"monolayer, theta = {theta:g}")
+        ax.set_xlabel("A (mm)")
+        ax.legend()
+    axes[0][0].set_ylabel(r"$\omega_c$ (rad/s)")
+    _save(fig, path)
+
+
+def plot_coverage(path: Path, rows: Sequence[dict[str, Any]]) -> None:
+    """Fig. 9 analogue: omega_c(theta), one series per amplitude (rows of the study's omega.csv); the random
+    sequential placement limit marked (beyond it: the jittered lattice)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .params import RSA_JAMMING_COVERAGE
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for amp in sorted({_f(r["amplitude"]) for r in rows}):
+        rs = sorted([r for r in rows if _f(r["amplitude"]) == amp], key=lambda r: _f(r["coverage"]))
+        w, e = _bars(rs)
+        ax.errorbar([_f(r["coverage"]) for r in rs], w, yerr=e, marker="o", capsize=3, label=f"A = {amp * 1e3:g} mm")
+    ax.axvline(RSA_JAMMING_COVERAGE, color="grey", lw=0.8, ls=":")
+    ax.text(RSA_JAMMING_COVERAGE + 0.003, ax.get_ylim()[1], " RSA limit | lattice", va="top", fontsize=8,
+            color="grey")
+    ax.set_xlabel("coverage theta")
+    ax.set_ylabel(r"$\omega_c$ (rad/s)")
+    ratios = sorted({round(_f(r["size_ratio"]), 3) for r in rows})
+    ax.set_title(f"monolayer, d/D = {', '.join(f'{x:g}' for x in ratios)}")
+    ax.legend()
+    _save(fig, path)

@@ -34,13 +34,17 @@ def require_liggghts() -> str:
 
 
 def command(deck: Path, np: int = 1) -> list[str]:
-    """The LIGGGHTS command line for ``deck`` on ``np`` MPI ranks."""
+    """The LIGGGHTS command line for ``deck`` on ``np`` MPI ranks: ``mpirun -np N --oversubscribe liggghts ...``,
+    or ``$RESUSFOAM_MPIRUN -n N liggghts ...`` when set (a study point in a Slurm job: ``srun --mpi=pmix``)."""
     if int(np) != np or np < 1:
         raise InputError("np", f"must be an integer >= 1, got {np!r}")
     exe = require_liggghts()
     base = [exe, "-in", str(deck), "-log", "none", "-echo", "none", "-nocite"]
     if np == 1:
         return base
+    launcher = os.environ.get("RESUSFOAM_MPIRUN")
+    if launcher:  # inside a Slurm job of `resusfoam study` (foam/slurm.py): srun --mpi=pmix ... -n N
+        return [*shlex.split(launcher), "-n", str(int(np)), *base]
     mpirun = shutil.which("mpirun")
     if mpirun is None:
         raise RunFailure("mpirun not found (Debian package openmpi-bin) for --np > 1")

@@ -37,6 +37,13 @@ never redone; a point found ``running`` or ``interrupted`` is cloned afresh and 
 shows that no earlier study still runs it and that no solver group of it is alive (those are stopped first);
 a failed point is recorded and the others go on (``--retry-failed`` reruns it).
 
+DEM points (``kind = "dem"``, :mod:`resusfoam.dem.sweep`): every point is a ``resusfoam dem vibrate`` run
+instead of a cloned case; the ``[dem]`` table holds the parameters of every point (in place of ``base``,
+``[ramp]`` and ``[set]``), ``[grid]``/``[[points]]`` the swept ones (substrate, coverage, size_ratio or
+grain_diameter, amplitudes, seed, ...). Same point directories, locks, restart, executors and results.csv (one
+value per amplitude, joined by ';'); ``<directory>/omega.csv`` collects every point's omega_c rows, and
+``omega.png``, ``fig8.png``, ``fig9.png`` plot them (see cases/vibratingBed/fig89.toml).
+
 Executors. ``local`` runs the points here, ``jobs`` at once. ``slurm`` (see :mod:`.slurm` and docs/slurm.md)
 clones and edits each point here, then submits it as one batch job (``sbatch --ntasks=np``) that runs the
 solver, with its MPI ranks through ``srun``, and the collect/compare step, and writes ``result.json`` into the
@@ -76,6 +83,7 @@ from ..plots import Curve, plot_curves
 from ..process import groups
 from ..process.groups import group_alive, kill_group, pid_alive, process_stat, start_time, tail
 from ..signals import Interrupted, install_signal_handlers
+from ..dem import sweep as dem_sweep
 from . import dicts as de, schema
 from .case import check_library, fluid as case_fluid, material as case_material, models
 from .case_vs_0d import compare_case, deterministic_threshold, pick_model
@@ -109,6 +117,7 @@ class Study:
     executor: str = "local"
     slurm: dict[str, Any] = field(default_factory=dict)
     jobs_given: bool = True
+    kind: str = "foam"
 
 
 @dataclass
@@ -173,6 +182,8 @@ def _check_value(name: str, value: Any, where: str) -> None:
 
 
 EXECUTORS = ("local", "slurm")
+#: what a point is: a clone of an OpenFOAM case, or a ``dem vibrate`` run (:mod:`resusfoam.dem.sweep`)
+KINDS = ("foam", "dem")
 
 
 def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None = None,
@@ -204,10 +215,17 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
             raise InputError("spec", f"{p}: {exc}") from None
     if not isinstance(spec, dict):
         raise InputError("spec", f"{p}: expected a table of keys (base, ramp, grid, ...), got {type(spec).__name__}")
-    known = {"base", "directory", "np", "jobs", "ramp", "set", "grid", "points", "executor", "slurm"}
+    known = {"base", "directory", "np", "jobs", "ramp", "set", "grid", "points", "executor", "slurm", "kind", "dem"}
     for k in spec:
         if k not in known:
             raise InputError(f"spec: {k}", f"unknown key (known: {', '.join(sorted(known))})")
+    kind = spec.get("kind", "dem" if "dem" in spec else "foam")
+    if kind not in KINDS:
+        raise InputError("spec: kind", f"must be one of {', '.join(KINDS)}, got {kind!r}")
+    if kind == "dem":
+        return _load_dem(p, spec, out, jobs, executor)
+    if "dem" in spec:
+        raise InputError("spec: dem", "a [dem] table needs kind = \"dem\" (its points are dem vibrate runs)")
     if "base" not in spec:
         raise InputError("spec: base", "missing (the case to clone)")
     base = (p.parent / str(spec["base"])).resolve()
@@ -216,20 +234,7 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
         check_library(base)
     except InputError as exc:
         raise InputError("spec: base", str(exc)) from None
-    directory = Path(out) if out else p.parent / str(spec.get("directory", p.stem))
-    np_ = spec.get("np", 1)
-    if not isinstance(np_, int) or np_ < 1:
-        raise InputError("spec: np", f"must be an integer >= 1, got {np_!r}")
-    ncores = os.cpu_count() or 1
-    j = jobs if jobs is not None else spec.get("jobs", max(1, ncores // np_))
-    if not isinstance(j, int) or j < 1:
-        raise InputError("jobs" if jobs is not None else "spec: jobs", f"must be an integer >= 1, got {j!r}")
-    ex = executor if executor is not None else spec.get("executor", "local")
-    if ex not in EXECUTORS:
-        raise InputError("executor" if executor is not None else "spec: executor",
-                         f"must be one of {', '.join(EXECUTORS)}, got {ex!r}")
-
-    slurm_opts = check_slurm_options(spec.get("slurm", {}))
+    directory, np_, j, ex, slurm_opts = _common(p, spec, out, jobs, executor)
     ramp = dict(spec.get("ramp", {}))
     for k in ramp:
         if k not in RAMP_KEYS + ("patch",):
@@ -277,8 +282,80 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
                  jobs_given=jobs is not None or "jobs" in spec)
 
 
+def _common(p: Path, spec: dict[str, Any], out, jobs, executor) -> tuple[Path, int, int, str, dict[str, Any]]:
+    """directory, np, jobs, executor and the [slurm] table of a spec (both kinds)."""
+    directory = Path(out) if out else p.parent / str(spec.get("directory", p.stem))
+    np_ = spec.get("np", 1)
+    if not isinstance(np_, int) or isinstance(np_, bool) or np_ < 1:
+        raise InputError("spec: np", f"must be an integer >= 1, got {np_!r}")
+    j = jobs if jobs is not None else spec.get("jobs", max(1, (os.cpu_count() or 1) // np_))
+    if not isinstance(j, int) or j < 1:
+        raise InputError("jobs" if jobs is not None else "spec: jobs", f"must be an integer >= 1, got {j!r}")
+    ex = executor if executor is not None else spec.get("executor", "local")
+    if ex not in EXECUTORS:
+        raise InputError("executor" if executor is not None else "spec: executor",
+                         f"must be one of {', '.join(EXECUTORS)}, got {ex!r}")
+    return directory, np_, j, ex, check_slurm_options(spec.get("slurm", {}))
+
+
+def _load_dem(p: Path, spec: dict[str, Any], out, jobs, executor) -> Study:
+    """A DEM study (``kind = "dem"``): [dem] holds every point's parameters, [grid]/[[points]] the swept ones;
+    each parameter, and each point as a whole, is checked here, every error naming its entry."""
+    for k in ("base", "ramp", "set"):
+        if k in spec:
+            raise InputError(f"spec: {k}", "not used by a DEM study (kind = \"dem\"): put the dem vibrate "
+                                           "parameters in [dem], [grid] or [[points]]")
+    directory, np_, j, ex, slurm_opts = _common(p, spec, out, jobs, executor)
+    fixed = spec.get("dem", {})
+    if not isinstance(fixed, dict):
+        raise InputError("spec: dem", f"must be a table of dem vibrate parameters, got {fixed!r}")
+    for k, v in fixed.items():
+        dem_sweep.check_name(k, f"spec: dem.{k}")
+        dem_sweep.check_value(k, v, f"spec: dem.{k}")
+    if "grid" in spec and "points" in spec:
+        raise InputError("spec: grid", "give either [grid] or [[points]], not both")
+    points: list[dict[str, Any]] = []
+    origin: list[dict[str, str]] = []
+    if "grid" in spec:
+        grid = spec["grid"]
+        if not isinstance(grid, dict):
+            raise InputError("spec: grid", f"must be a table of lists, got {grid!r}")
+        for k, vals in grid.items():
+            dem_sweep.check_name(k, f"spec: grid.{k}")
+            if not isinstance(vals, list) or not vals:
+                raise InputError(f"spec: grid.{k}", "must be a non-empty list")
+            for jv, v in enumerate(vals):
+                dem_sweep.check_value(k, v, f"spec: grid.{k}[{jv}]")
+        for combo in itertools.product(*grid.values()):
+            points.append(dict(zip(grid, combo)))
+            origin.append({k: f"grid.{k}" for k in grid})
+    elif "points" in spec:
+        if not isinstance(spec["points"], list):
+            raise InputError("spec: points", "must be a list of tables ([[points]])")
+        for i, pt in enumerate(spec["points"]):
+            if not isinstance(pt, dict):
+                raise InputError(f"spec: points[{i}]", "must be a table")
+            for k, v in pt.items():
+                dem_sweep.check_name(k, f"spec: points[{i}].{k}")
+                dem_sweep.check_value(k, v, f"spec: points[{i}].{k}")
+            points.append(dict(pt))
+            origin.append({k: f"points[{i}].{k}" for k in pt})
+    else:
+        points, origin = [{}], [{}]
+    for i, (pt, where) in enumerate(zip(points, origin)):
+        try:
+            dem_sweep.check_point({**fixed, **pt})
+        except InputError as exc:
+            entry = where.get(exc.parameter) or (f"dem.{exc.parameter}" if exc.parameter in fixed else
+                                                 f"point {i} {exc.parameter}")
+            raise InputError(f"spec: {entry}", f"point {i}: {exc.message}") from None
+    return Study(p, p.parent.resolve(), directory, np_, j, {}, dict(fixed), points, executor=ex, slurm=slurm_opts,
+                 jobs_given=jobs is not None or "jobs" in spec, kind="dem")
+
+
 def _slug(i: int, pt: dict[str, Any]) -> str:
-    parts = [f"{k.split('/')[-1]}-{v}" for k, v in pt.items()]
+    parts = [f"{k.split('/')[-1]}-{'-'.join(f'{x:g}' if isinstance(x, float) else str(x) for x in v) if isinstance(v, list) else v}"
+             for k, v in pt.items()]
     s = re.sub(r"[^A-Za-z0-9_.=-]+", "_", "_".join(parts))[:60]
     return f"{i:03d}" + (f"_{s}" if s else "")
 
@@ -352,11 +429,17 @@ def _run_point(study: Study, i: int, pt: dict[str, Any], pdir: Path, state: dict
     t0 = time.monotonic()
     case = pdir / "case"
     try:
-        clone_case(study.base, case, replace=True)
-        apply_point(case, study, pt)
+        if study.kind == "dem":  # no case: the point's dem vibrate command, written into pdir/dem.json
+            dem_sweep.prepare_point(pdir, {**study.fixed, **pt}, study.np, study.directory / "beds")
+        else:
+            clone_case(study.base, case, replace=True)
+            apply_point(case, study, pt)
         if study.executor == "slurm":
             return _run_point_slurm(study, pdir, state, on_submit, t0)
-        res, timings = _evaluate(case, study.np, on_spawn=on_spawn)
+        if study.kind == "dem":
+            res, timings = dem_sweep.run_point(pdir, on_spawn=on_spawn)
+        else:
+            res, timings = _evaluate(case, study.np, on_spawn=on_spawn)
         state.update(status="done", results=res, timings=timings, wall_time=time.monotonic() - t0, error=None)
     except BaseException as exc:  # noqa: BLE001 - a failed point is recorded, the others go on
         if _STOP.is_set() or isinstance(exc, KeyboardInterrupt):
@@ -411,7 +494,10 @@ def run_point_job(pdir: str | Path, np: int) -> int:
     t0 = time.monotonic()
     out: dict[str, Any] = {"slurm_job": jobid, "host": platform.node()}
     try:
-        res, timings = _evaluate(pdir / "case", int(np))
+        if dem_sweep.is_prepared(pdir):
+            res, timings = dem_sweep.run_point(pdir)
+        else:
+            res, timings = _evaluate(pdir / "case", int(np))
         out.update(status="done", results=res, timings=timings, error=None)
     except KeyboardInterrupt:
         print("resusfoam study job: interrupted, no result written", file=sys.stderr, flush=True)
@@ -434,7 +520,7 @@ def _results(study: Study, states: list[tuple[str, dict[str, Any]]]) -> tuple[Pa
     for slug, s in states:
         row = {"point": slug, **{k: s.get("params", {}).get(k, "") for k in names}, "status": s.get("status", "pending")}
         res = s.get("results") or {}
-        for c in RESULT_COLUMNS:
+        for c in (dem_sweep.RESULT_COLUMNS if study.kind == "dem" else RESULT_COLUMNS):
             row[c] = s.get("wall_time", "") if c == "wall_time" else res.get(c, "")
         row["error"] = (s.get("error") or "").replace("\n", " ")[:300]
         rows.append(row)
@@ -462,6 +548,10 @@ def _threshold_of(case: Path) -> float:
 
 def _plots(study: Study, states: list[tuple[str, dict[str, Any]]]) -> None:
     import numpy as np
+
+    if study.kind == "dem":  # every point's omega_c rows in <directory>/omega.csv, and its plots
+        dem_sweep.collect(study.directory, [(slug, {**study.fixed, **s.get("params", {})}, s) for slug, s in states])
+        return
 
     curves = []
     marks: list[tuple[float, str]] = []

@@ -1,0 +1,182 @@
+"""``resusfoam study`` with DEM points (``kind = "dem"``, resusfoam.dem.sweep; issue 20 item 5: the Fig. 8 / Fig. 9
+sweeps): the spec, its checks (one line naming the entry), the point command against ``dem vibrate``'s parser,
+the Slurm job of a DEM point, and (in LIGGGHTS) a 2-point study run end to end and resumed without rerunning.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from resusfoam.dem import sweep
+from resusfoam.errors import InputError
+from resusfoam.foam.study import load_spec
+
+ROOT = Path(__file__).resolve().parents[1]
+RESUSFOAM = [sys.executable, "-m", "resusfoam.cli"]
+ENV = dict(os.environ, RESUSFOAM_ROOT=str(ROOT),
+           PYTHONPATH=os.pathsep.join([str(ROOT / "lib"), os.environ.get("PYTHONPATH", "")]))
+LIGGGHTS = pytest.mark.skipif(shutil.which("liggghts") is None,
+                              reason="liggghts not installed (scripts/install-liggghts.sh, Debian package liggghts)")
+
+#: a tiny dry monolayer study (no pour: random sequential placement in Python), 2 points (seeds), one amplitude
+TINY = """kind = "dem"
+directory = "out"
+jobs = 2
+[dem]
+substrate = "monolayer"
+bead_diameter = 1e-3
+coverage = 0.4
+width = 6e-3
+size_ratio = 2.0
+grains = 4
+no_cohesion = true
+amplitudes = [1e-3]
+gamma_start = 0.8
+gamma_max = 6.0
+ratio = 1.3
+periods = 2
+runs = 1
+settle_time = 0.1
+[grid]
+seed = [1, 2]
+"""
+
+
+def _vibrate_parser() -> argparse.ArgumentParser:
+    from resusfoam.commands import dem
+
+    ap = argparse.ArgumentParser()
+    dem.register(ap.add_subparsers())
+    sub = next(a for a in ap._actions if isinstance(a, argparse._SubParsersAction)).choices["dem"]
+    return next(a for a in sub._actions if isinstance(a, argparse._SubParsersAction)).choices["vibrate"]
+
+
+def test_parameters_are_dem_vibrate_options_with_its_defaults(tmp_path):
+    """Every DEM point parameter but the study's own is a `dem vibrate` option (by dest) with the same default,
+    and the command a point runs parses with that parser to the point's settings."""
+    v = _vibrate_parser()
+    dests = {a.dest: a for a in v._actions}
+    for name in sweep.PARAMS:
+        if name in sweep.OWN:
+            continue
+        assert name in dests, name
+        assert dests[name].default == sweep.DEFAULTS.get(name), name
+    s = sweep.check_point({"amplitudes": [1e-3, 2e-3], "substrate": "monolayer", "coverage": 0.3,
+                           "size_ratio": 3.0, "bead_diameter": 1e-3, "quick": True, "seed": 4})
+    argv = sweep.command(s, tmp_path, 2, tmp_path / "beds")
+    assert argv[:5] == [sys.executable, "-m", "resusfoam.cli", "dem", "vibrate"]
+    a = v.parse_args(argv[5:])
+    assert a.grain_diameter == pytest.approx(3e-3) and a.amplitudes == [1e-3, 2e-3] and a.coverage == 0.3
+    assert a.quick and not a.no_cohesion and a.seed == 4 and a.np == 2 and a.jobs == 1
+    assert a.out == str(tmp_path / "omega.csv") and a.bed_cache == str(tmp_path / "beds")
+
+
+def test_fig89_spec_plans_both_figures():
+    """cases/vibratingBed/fig89.toml: Fig. 8 (2 coverages x 3 size ratios, A = 2, 4 mm) and Fig. 9 (random
+    placement up to 0.547, the lattice at 0.66 and 0.82, A = 1, 2, 4 mm) as 11 DEM points."""
+    st = load_spec(ROOT / "cases/vibratingBed/fig89.toml")
+    assert st.kind == "dem" and len(st.points) == 11
+    f8 = [p for p in st.points if p["figure"] == "fig8"]
+    f9 = [p for p in st.points if p["figure"] == "fig9"]
+    assert {(p["coverage"], p["size_ratio"]) for p in f8} == {(t, r) for t in (0.3, 0.5) for r in (1.5, 2.0, 3.0)}
+    assert all(p["amplitudes"] == [2e-3, 4e-3] for p in f8)
+    assert [p["coverage"] for p in f9] == [0.2, 0.35, 0.5, 0.66, 0.82]
+    assert [p.get("packing", "random") for p in f9] == ["random"] * 3 + ["lattice"] * 2
+    assert all(p["amplitudes"] == [1e-3, 2e-3, 4e-3] for p in f9)
+
+
+@pytest.mark.parametrize("edit, entry, words", [
+    (lambda s: s.replace("seed = [1, 2]", "sead = [1, 2]"), "spec: grid.sead", "unknown DEM parameter"),
+    (lambda s: s.replace("seed = [1, 2]", "coverage = [0.3, 0.6]"), "spec: grid.coverage",
+     "packing limit"),
+    (lambda s: s.replace("coverage = 0.4", "coverage = 0.9"), "spec: dem.coverage", "packing limit"),
+    (lambda s: s.replace("[grid]\nseed = [1, 2]", "[[points]]\nseed = 1\n[[points]]\namplitudes = [-1e-3]"),
+     "spec: points[1].amplitudes", "must lie in (0"),
+    (lambda s: s.replace("size_ratio = 2.0", "size_ratio = 0.1"), "spec: dem.size_ratio", "smaller than the bed's pores"),
+    (lambda s: s.replace("grains = 4", "grains = 4.5"), "spec: dem.grains", "must be an integer"),
+    (lambda s: s.replace('kind = "dem"', 'kind = "dem"\nbase = "../channelRANS"'), "spec: base", "not used by a DEM"),
+    (lambda s: s.replace('kind = "dem"', 'kind = "lammps"'), "spec: kind", "must be one of foam, dem"),
+])
+def test_bad_spec_one_line_naming_the_entry(tmp_path, edit, entry, words):
+    spec = tmp_path / "s.toml"
+    spec.write_text(edit(TINY))
+    with pytest.raises(InputError) as e:
+        load_spec(spec)
+    assert str(e.value).startswith(entry), str(e.value)
+    assert words in str(e.value)
+    p = subprocess.run(RESUSFOAM + ["study", str(spec)], capture_output=True, text=True, env=ENV, timeout=120)
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert p.returncode == 2 and len(lines) == 1 and entry in lines[0], p.stderr
+    assert not (tmp_path / "out").exists()   # nothing written before the spec is right
+
+
+def test_slurm_job_of_a_dem_point(tmp_path, monkeypatch):
+    """A DEM point prepared for Slurm: dem.json holds its dem vibrate command (inputs in the point directory,
+    outputs beside them, the study's bed cache); the job script runs the study's job entry on it, which takes the
+    DEM branch; inside a job `srun --mpi=pmix ... -n N` starts the LIGGGHTS ranks."""
+    from resusfoam.dem.run import command
+    from resusfoam.foam.slurm import job_script
+
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY.replace("jobs = 2", 'jobs = 2\nnp = 2\nexecutor = "slurm"'))
+    st = load_spec(spec)
+    assert st.executor == "slurm" and st.np == 2
+    pdir = tmp_path / "out" / "points" / "000_seed-1"
+    pdir.mkdir(parents=True)
+    sweep.prepare_point(pdir, {**st.fixed, **st.points[0]}, st.np, st.directory / "beds")
+    assert sweep.is_prepared(pdir)
+    data = json.loads((pdir / "dem.json").read_text())
+    cmd = data["command"]
+    assert cmd[3:5] == ["dem", "vibrate"] and cmd[cmd.index("--np") + 1] == "2"
+    assert cmd[cmd.index("--out") + 1] == str(pdir.resolve() / "omega.csv")
+    assert cmd[cmd.index("--bed-cache") + 1] == str((tmp_path / "out" / "beds").resolve())
+    monkeypatch.setenv("RESUSFOAM_ROOT", str(ROOT))
+    text = job_script(pdir, 2, "pmix")
+    assert f"-m resusfoam.foam.study --job {pdir} --np 2" in text
+    assert "RESUSFOAM_MPIRUN='srun --mpi=pmix --cpu-bind=cores'" in text
+    if shutil.which("liggghts"):
+        monkeypatch.setenv("RESUSFOAM_MPIRUN", "srun --mpi=pmix --cpu-bind=cores")
+        argv = command(tmp_path / "in.x", 2)
+        assert argv[:5] == ["srun", "--mpi=pmix", "--cpu-bind=cores", "-n", "2"] and argv[6:8] == ["-in", str(tmp_path / "in.x")]
+
+
+@pytest.mark.dem
+@LIGGGHTS
+def test_tiny_dem_study_runs_collects_and_resumes(tmp_path):
+    """Two dry points (seeds 1, 2) on a tiny monolayer, run by `resusfoam study` (2 at once): both done,
+    results.csv and the collected omega.csv agree with each point's CSV, Gamma_c lies in the dry window (1, 6);
+    run again: nothing is rerun (every file kept), and a changed point is redone alone."""
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY)
+    r = subprocess.run(RESUSFOAM + ["study", str(spec)], capture_output=True, text=True, env=ENV, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    out = tmp_path / "out"
+    res = list(csv.DictReader((out / "results.csv").open()))
+    assert [x["status"] for x in res] == ["done", "done"] and [x["seed"] for x in res] == ["1", "2"]
+    rows = list(csv.DictReader((out / "omega.csv").open()))
+    assert len(rows) == 2 and [x["point"] for x in rows] == [x["point"] for x in res]
+    for x, row in zip(res, rows):
+        own = list(csv.DictReader((out / "points" / x["point"] / "omega.csv").open()))[0]
+        assert {k: row[k] for k in own} == own                       # the point's CSV, collected as written
+        assert x["omega_c"] == own["omega_c"]
+        assert math.isfinite(float(own["omega_c"])) and 1.0 < float(own["gamma_c"]) < 6.0
+        assert row["size_ratio"] == "2" and row["coverage"] == "0.4"
+        assert not (out / "points" / x["point"] / "lock.json").exists()
+    assert (out / "omega.png").stat().st_size > 5000
+    kept = {p: p.stat().st_mtime_ns for p in out.glob("points/*/omega.csv")}
+    r = subprocess.run(RESUSFOAM + ["study", str(spec)], capture_output=True, text=True, env=ENV, timeout=120)
+    assert r.returncode == 0 and "2 already done" in r.stdout, r.stdout + r.stderr
+    assert {p: p.stat().st_mtime_ns for p in out.glob("points/*/omega.csv")} == kept
+    spec.write_text(TINY.replace("seed = [1, 2]", "seed = [1, 3]"))
+    r = subprocess.run(RESUSFOAM + ["study", str(spec)], capture_output=True, text=True, env=ENV, timeout=600)
+    assert r.returncode == 0 and "1 done, 0 failed, 1 already done" in r.stdout, r.stdout + r.stderr
+    assert list(out.glob("points/000_*/omega.csv"))[0].stat().st_mtime_ns in kept.values()
