@@ -173,13 +173,15 @@ def test_lattice_monolayer_reaches_the_review_coverages_without_overlap():
 
 
 def test_fig89_script_plans_the_sweeps(tmp_path):
-    """scripts/dem_fig89.py --dry-run: Fig. 8 (two coverages x three size ratios, A = 2, 4 mm) and Fig. 9 (random
-    placement up to 0.547, the lattice at the review's 66 and 82 %, three amplitudes) as dem vibrate calls."""
+    """scripts/dem_fig89.py --dry-run (the study cases/vibratingBed/fig89.toml): Fig. 8 (two coverages x three size
+    ratios, A = 2, 4 mm) and Fig. 9 (random placement up to 0.547, the lattice at the review's 66 and 82 %, three
+    amplitudes) as dem vibrate calls."""
     p = subprocess.run([sys.executable, str(ROOT / "scripts/dem_fig89.py"), "--dry-run", "--out", str(tmp_path)],
                        capture_output=True, text=True, env=_env(), timeout=120)
     assert p.returncode == 0, p.stderr
     lines = [ln for ln in p.stdout.splitlines() if "dem vibrate" in ln]
     assert len(lines) == 6 + 5
     assert sum("--grain-diameter 0.003 " in ln and "--amplitudes 0.002 0.004 " in ln for ln in lines) == 2
+    assert all(f"--out {tmp_path}/points/" in ln and "--jobs 1 " in ln for ln in lines)
     assert sum("--packing lattice" in ln and "--amplitudes 0.001 0.002 0.004 " in ln for ln in lines) == 2
     assert all("--packing random" in ln for ln in lines if "--coverage 0.5 " in ln)
