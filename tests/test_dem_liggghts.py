@@ -164,7 +164,7 @@ def test_trimmed_bed_gives_the_same_forces_at_rest_and_the_same_omega_c(tmp_path
     from resusfoam.dem.cohesion import liggghts_surface_tension, liquid_content
     from resusfoam.dem.deck import Deck, Phase, render, write_data
     from resusfoam.dem.dumps import read_last
-    from resusfoam.dem.protocol import _atoms, _box, catch_plate, settle_grains
+    from resusfoam.dem.protocol import atoms, box, catch_plate, settle_grains
     from resusfoam.dem.run import run_deck
 
     case = VibrationCase(bed=SMALL, grains=Grains(count=3), seed=4)
@@ -174,9 +174,9 @@ def test_trimmed_bed_gives_the_same_forces_at_rest_and_the_same_omega_c(tmp_path
     assert kept.count < top.count
     forces = {}
     for name, b in (("full", bed), ("kept", kept)):
-        box = _box(bed, case)
-        write_data(tmp_path / f"{name}.data", box, *_atoms(b, rest, case))
-        deck = Deck(box=box, data_file=f"{name}.data", timestep=case.timestep, contact=case.contact, bond=case.bond,
+        cell = box(bed, case)
+        write_data(tmp_path / f"{name}.data", cell, *atoms(b, rest, case))
+        deck = Deck(box=cell, data_file=f"{name}.data", timestep=case.timestep, contact=case.contact, bond=case.bond,
                     liggghts_surface_tension=liggghts_surface_tension(case.bond, 1e-3, 500e-6),
                     liquid_content=liquid_content(case.bond, 1e-3, 500e-6), final_file=None, gravity=0.0,
                     catch=catch_plate(b, case) if b is kept else None,

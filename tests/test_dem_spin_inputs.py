@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from resusfoam.commands.dem_spin import default_ladder, supported_level
+from resusfoam.commands.dem_spin import supported_level
 from resusfoam.dem.cohesion import liggghts_surface_tension
 from resusfoam.dem.params import BedSpec, Grains
 from resusfoam.dem.spin import (SpinCase, SpinProtocol, body_force_commands, default_rolling, model_speeds,
@@ -87,9 +87,54 @@ def test_model_levels_ordered_and_ramp_not_below_static():
     # v_c^2/r0 is independent of r0: Omega ~ r0^-1/2
     assert model_speeds(case, 0.04)["omega_normal"] / model_speeds(case, 0.16)["omega_normal"] == pytest.approx(2.0)
     assert default_rolling("glass", 500e-6) == 0.13 and default_rolling("glass", 2e-3) == 0.2
-    w0, dw, w1 = default_ladder(MODEL, 1e-3, [0.04, 0.08, 0.16])
-    assert w0 == pytest.approx(0.6 * math.sqrt(4.09 / 0.16), rel=1e-2) and dw == pytest.approx(w0 / 12)
-    assert w1 > math.sqrt(9.93 / 0.04)
+
+
+#: measured here (docs/dem.md, 1 mm glass on the 500 um multilayer, 12 grains per r0, mu_r 0.13): r0 -> Omega_c
+#: and its 95 % interval, rad/s
+MEASURED = {"eq17": {0.04: (27.5, 26, 31.5), 0.08: (20.5, 18.5, 25.5), 0.16: (14, 12, 18.5)},
+            "none": {0.04: (12.5, 10, 16), 0.08: (11, 8.5, 13), 0.16: (7, 5.5, 8.5)}}
+
+
+@pytest.mark.parametrize("cohesion", ["eq17", "none"])
+def test_default_ladder_starts_below_the_measured_omega_c_and_reaches_it_in_few_steps(cohesion):
+    """The default ladder's rule (0.8 x the lower model estimate at the largest r0 -> 2.5 x the upper one at the
+    smallest, 50 steps; eq. 10/13 dry, eq. 16 with the DEM bond's pull-off force with cohesion) against the
+    measured runs: it starts below every measured interval, ends above every one, reaches each Omega_c in at most
+    35 steps and in at most half the steps of the previous default (0.6 x eq. 10, steps of 5 % of that)."""
+    from resusfoam.dem.spin import default_ladder, estimated_speeds
+
+    r0 = [0.04, 0.08, 0.16]
+    w0, dw, w1 = default_ladder(MODEL, 1e-3, 500e-6, r0, cohesion)
+    lo_max = estimated_speeds(MODEL, 1e-3, 500e-6, 0.16, cohesion)[0]
+    assert w0 == pytest.approx(0.8 * lo_max) and dw == pytest.approx((w1 - w0) / 50)
+    if cohesion == "eq17":   # eq. 16 itself (F_a of eq. 17): 7.88 rad/s at 0.16 m, the docs' table
+        assert lo_max == pytest.approx(float(MODEL.critical_angular_velocity(1e-3, 0.16, "adhesion")))
+        assert lo_max == pytest.approx(7.88, abs=0.01)
+    else:
+        assert lo_max == pytest.approx(float(MODEL.critical_angular_velocity(1e-3, 0.16, "normal")))
+    old0 = 0.6 * float(MODEL.critical_angular_velocity(1e-3, 0.16, "normal"))
+    for r, (wc, lo, hi) in MEASURED[cohesion].items():
+        assert w0 < lo and w1 > hi
+        steps = math.ceil((wc - w0) / dw)
+        assert steps <= 35 and steps <= 0.5 * math.ceil((wc - old0) / (old0 / 12)), (r, steps)
+    assert dw < 0.1 * min(wc for wc, _, _ in MEASURED[cohesion].values())   # resolution: < 10 % of Omega_c
+
+
+def test_default_ladder_with_the_capillary_bond_starts_higher():
+    """With Table 2's capillary bond (4.3 x eq. 17's F_a for 1 mm glass on 500 um) the estimate is eq. 16's
+    balance with that force: the ladder starts and ends higher than with eq. 17."""
+    from resusfoam.dem.params import Bond
+    from resusfoam.dem.spin import default_ladder, estimated_speeds
+
+    fb = Bond().pull_off_force(1e-3, 500e-6)
+    assert fb / float(MODEL.adhesion_force(1e-3)) == pytest.approx(4.33, abs=0.05)
+    w_bond, w_eq17 = (estimated_speeds(MODEL, 1e-3, 500e-6, 0.16, c)[0] for c in ("bond", "eq17"))
+    a = lambda w: w * w * 0.16  # noqa: E731
+    mu, th, m = 0.13, float(MODEL.theta(1e-3)), float(MODEL.mass(1e-3))
+    assert a(w_bond) - a(w_eq17) == pytest.approx(mu * (fb - float(MODEL.adhesion_force(1e-3))) / m
+                                                  / (math.cos(th) - mu * math.sin(th)), rel=1e-6)
+    b, e = default_ladder(MODEL, 1e-3, 500e-6, [0.04, 0.16], "bond"), default_ladder(MODEL, 1e-3, 500e-6, [0.04, 0.16], "eq17")
+    assert b[0] > e[0] and b[2] > e[2]
 
 
 def test_supported_level_verdict():
@@ -148,6 +193,26 @@ def test_bad_inputs_cli(tmp_path, extra, option, words):
     assert len(lines) == 1, p.stderr
     assert option in lines[0] and words in lines[0], lines[0]
     assert not (tmp_path / "o.csv").exists() and not (tmp_path / "o.dem").exists()
+
+
+@pytest.mark.parametrize("command", [["spin"], ["vibrate", "--amplitudes", "1e-3"]])
+@pytest.mark.parametrize("name, ok", [("o.png", False), ("o.txt", True)])
+def test_out_extension_same_rule_for_spin_and_vibrate(tmp_path, command, name, ok):
+    """--out of dem spin and dem vibrate: the rule of every CSV output of the package (outputs.CSV_SUFFIXES: .csv,
+    .txt, .dat), checked before any work; anything else is one line naming --out and the accepted extensions."""
+    from resusfoam.outputs import CSV_SUFFIXES
+
+    assert CSV_SUFFIXES == (".csv", ".txt", ".dat")
+    extra = ["--grain-diameter", "40e-6"] if ok else []   # an accepted name: then the next check is the one that fails
+    p = subprocess.run([sys.executable, "-m", "resusfoam.cli", "dem", *command, "--out", str(tmp_path / name), *extra],
+                       capture_output=True, text=True, cwd=tmp_path, env=_env(), timeout=60)
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert p.returncode == 2 and len(lines) == 1, p.stderr
+    if ok:
+        assert "--grain-diameter" in lines[0]
+    else:
+        assert "--out" in lines[0] and "expected .csv, .txt, .dat" in lines[0], lines[0]
+    assert not list(tmp_path.iterdir())
 
 
 def test_help_is_light_and_explains_every_option():

@@ -30,21 +30,12 @@ COLUMNS = ["r0", "omega_c", "lower", "upper", "grains", "moved", "omega_normal",
            "timesteps", "cpu_time"]
 
 
-def default_ladder(model, grain_diameter: float, r0: list[float]) -> tuple[float, float, float]:
-    """(omega_start, omega_step, omega_max), rad/s: start at 0.6 x the eq. 10 speed of the outermost r0, steps of
-    5 % of it, up to 3 x the eq. 16 speed of the innermost r0 (the run stops once every r0 has passed half-way)."""
-    w_lo = float(model.critical_angular_velocity(grain_diameter, max(r0), "normal"))
-    w_hi = float(model.critical_angular_velocity(grain_diameter, min(r0), "adhesion"))
-    start = 0.6 * w_lo
-    step = 0.05 * w_lo
-    return start, step, max(3.0 * w_hi, start + step)
-
-
 def _run(args: argparse.Namespace) -> int:
     from ..dem.beds import get_bed
     from ..dem.params import BedSpec, ContactLaw, Grains, Numerics
     from ..dem.run import require_liggghts
-    from ..dem.spin import SpinCase, SpinProtocol, critical_speeds, default_rolling, model_speeds, run_spin
+    from ..dem.spin import (LADDER_STEPS, SpinCase, SpinProtocol, critical_speeds, default_ladder, default_rolling,
+                            model_speeds, run_spin)
     from ..grains.centrifuge import CentrifugeModel
     from ..dem.beds import default_cache
     from ..process.groups import children_cpu
@@ -73,10 +64,14 @@ def _run(args: argparse.Namespace) -> int:
     mu_r = args.mu_r if args.mu_r is not None else default_rolling(grains.material.name, args.bead_diameter)
     model = CentrifugeModel(grains.material, args.bead_diameter, rolling_friction=mu_r, delta_c=args.delta_c,
                             work_of_adhesion=args.work_of_adhesion, seat=args.seat)
-    w0, dw, w1 = default_ladder(model, grains.diameter, r0)
-    protocol = SpinProtocol(r0=tuple(r0), omega_start=w0 if args.omega_start is None else args.omega_start,
-                            omega_step=dw if args.omega_step is None else args.omega_step,
-                            omega_max=w1 if args.omega_max is None else args.omega_max, step_time=args.step_time,
+    w0, dw, w1 = default_ladder(model, grains.diameter, args.bead_diameter, r0, args.cohesion)
+    w0 = w0 if args.omega_start is None else args.omega_start
+    w1 = w1 if args.omega_max is None else args.omega_max
+    if args.omega_step is not None:
+        dw = args.omega_step
+    elif w1 > w0:
+        dw = (w1 - w0) / LADDER_STEPS
+    protocol = SpinProtocol(r0=tuple(r0), omega_start=w0, omega_step=dw, omega_max=w1, step_time=args.step_time,
                             spinup_time=args.spinup_time, settle_time=args.settle_time)
     contact = ContactLaw(rolling_friction=mu_r)
     numerics = Numerics(steps_per_contact=args.steps_per_contact)
@@ -238,12 +233,15 @@ def register_spin(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     s.add_argument("--seat", choices=["pocket", "row"], default="pocket",
                    help="the model's most unfavourable seat (see `resusfoam centrifuge --help`; default: pocket)")
     s.add_argument("--omega-start", type=float, default=None, metavar="RAD/S",
-                   help="speed of the first step, rad/s (default: 0.6 x the eq. 10 speed at the largest r0)")
+                   help="speed of the first step, rad/s (default: 0.8 x the model's lower estimate at the largest "
+                        "r0: eq. 10 dry, eq. 16 with the DEM bond's pull-off force as F_a with cohesion)")
     s.add_argument("--omega-step", type=float, default=None, metavar="RAD/S",
-                   help="speed increment per step, rad/s (default: 5 %% of the eq. 10 speed at the largest r0)")
+                   help="speed increment per step, rad/s (default: 1/50 of the span from the first step to "
+                        "--omega-max)")
     s.add_argument("--omega-max", type=float, default=None, metavar="RAD/S",
                    help="highest step speed, rad/s; the run stops earlier once every r0 is past half-way "
-                        "(default: 3 x the eq. 16 speed at the smallest r0)")
+                        "(default: 2.5 x the model's upper estimate at the smallest r0: eq. 13 dry, the same eq. 16 "
+                        "with cohesion; resusfoam.dem.spin.default_ladder)")
     s.add_argument("--step-time", type=float, default=0.02, metavar="S",
                    help="duration of each speed step, s (review: 5 s; default %(default)s: a grain relaxes in "
                         "~2 m/b_n = 24 us, the model is run through the same shortened ramp)")

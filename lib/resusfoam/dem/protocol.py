@@ -90,6 +90,9 @@ def _box(bed: Bed, case: VibrationCase) -> tuple[float, ...]:
     return (0.0, bed.width, 0.0, bed.width, zlo, zhi)
 
 
+atoms, box = _atoms, _box  # public names (dem/spin.py, tests): the atom arrays and the box of a bed and its grains
+
+
 def catch_plate(bed: Bed, case: VibrationCase) -> float | None:
     """z (m) of the grains-only plate under a laterally trimmed multilayer (the lowest bead bottom: a grain on the
     beads never reaches it); None for a monolayer, which has its own plate."""

@@ -49,7 +49,8 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..errors import InputError, RunFailure
-from ..grains.centrifuge import LEVELS, CentrifugeModel, RampProtocol, angular_velocity_ramp
+from ..grains.centrifuge import (LEVELS, CentrifugeModel, RampProtocol, angular_velocity_ramp,
+                                 critical_acceleration_balance)
 from ..grains.grain_materials import surface_fit
 from .beds import Bed
 from .cohesion import liggghts_surface_tension, liquid_content
@@ -59,7 +60,7 @@ from .dumps import read_frames
 from .params import (Bond, BedSpec, ContactLaw, Grains, Numerics, VibrationCase, VibrationProtocol, _in_range,
                      _positive_int)
 from ..process.groups import children_cpu
-from .protocol import _atoms, _box, max_overlap, settle_grains
+from .protocol import atoms, box, max_overlap, settle_grains
 
 #: grain-bead cohesion choices: the review's dry eq. 17 adhesion, the vibrating bed's capillary + vdW bond, none
 COHESIONS = ("eq17", "bond", "none")
@@ -168,15 +169,8 @@ class SpinCase:
 
     @property
     def bond(self) -> Bond:
-        """The grain-bead bond in LIGGGHTS' units: eq. 17's F_a is linear in the reduced diameter like the
-        capillary law, so an equivalent surface tension sigma_a = F_a / (4 pi R*) gives F_a on every contact."""
-        if self.cohesion == "none":
-            return Bond(0.0, 0.0)
-        if self.cohesion == "bond":
-            return Bond()
-        dg, db = self.grains.diameter, self.bed.bead_diameter
-        r_star = dg * db / (2.0 * (dg + db))
-        return Bond(float(self.model.adhesion_force(dg)) / (4.0 * math.pi * r_star), 0.0)
+        """The grain-bead bond in LIGGGHTS' units (:func:`spin_bond`)."""
+        return spin_bond(self.cohesion, self.model, self.grains.diameter, self.bed.bead_diameter)
 
     @property
     def timestep(self) -> float:
@@ -223,6 +217,62 @@ class SpinResult:
         sel = self.r0 == r0
         ms = self.moved_step[sel]
         return np.array([int(np.sum((ms >= 0) & (ms <= i))) for i in range(len(self.omegas))]), int(sel.sum())
+
+
+def spin_bond(cohesion: str, model: CentrifugeModel, grain_diameter: float, bead_diameter: float) -> Bond:
+    """The grain-bead bond of ``cohesion``: none; ``bond`` = Table 2's capillary + van der Waals; ``eq17``: eq. 17's
+    F_a is linear in the reduced diameter like the capillary law, so an equivalent surface tension
+    sigma_a = F_a / (4 pi R*) gives F_a on every contact."""
+    if cohesion == "none":
+        return Bond(0.0, 0.0)
+    if cohesion == "bond":
+        return Bond()
+    r_star = grain_diameter * bead_diameter / (2.0 * (grain_diameter + bead_diameter))
+    return Bond(float(model.adhesion_force(grain_diameter)) / (4.0 * math.pi * r_star), 0.0)
+
+
+#: the default ladder (:func:`default_ladder`): start at LADDER_START x the lowest estimate, end at LADDER_END x
+#: the highest, in LADDER_STEPS equal steps
+LADDER_START = 0.8
+LADDER_END = 2.5
+LADDER_STEPS = 50
+
+
+def estimated_speeds(model: CentrifugeModel, grain_diameter: float, bead_diameter: float, r0: float,
+                     cohesion: str) -> tuple[float, float]:
+    """(lower, upper) static estimates of the DEM's Omega_c at ``r0`` (rad/s) from the model of eqs. 8-17 with the
+    DEM's own bond: dry (``none``), eq. 10 (the pocket's geometry alone) and eq. 13 (plus rolling resistance);
+    cohesive, eq. 16 with F_a = the DEM bond's pull-off force per contact (for ``eq17`` that is eq. 16 itself,
+    for ``bond`` the capillary + van der Waals force of Table 2, 4.3 x eq. 17's for 1 mm glass on 500 um) as
+    both."""
+    if cohesion == "none":
+        lo = float(model.critical_angular_velocity(grain_diameter, r0, "normal"))
+        return lo, float(model.critical_angular_velocity(grain_diameter, r0, "friction"))
+    fa = spin_bond(cohesion, model, grain_diameter, bead_diameter).pull_off_force(grain_diameter, bead_diameter)
+    a = float(critical_acceleration_balance(model.theta(grain_diameter), float(model.rolling_friction), fa,
+                                            model.mass(grain_diameter), model.g))
+    w = math.sqrt(a / r0)
+    return w, w
+
+
+def default_ladder(model: CentrifugeModel, grain_diameter: float, bead_diameter: float, r0: Sequence[float],
+                   cohesion: str) -> tuple[float, float, float]:
+    """(omega_start, omega_step, omega_max), rad/s, of the default ladder. Rule: start at 0.8 x the lower
+    estimate (:func:`estimated_speeds`) at the largest r0, end at 2.5 x the upper estimate at the smallest r0,
+    in 50 equal steps (the run stops earlier, once every r0 is past half-way).
+
+    Why (measured, docs/dem.md, 1 mm glass on the 500 um multilayer, 12 grains per r0): with eq. 17 cohesion
+    the DEM's Omega_c is 1.75-1.84 x eq. 16 (its first grains leave near eq. 16), dry it is 1.0-1.5 x eq. 10
+    (eq. 10 and 13 inside the intervals); 0.8 x starts below the first grains, 2.5 x leaves room above the
+    slowest. For that set-up the ladder (eq17) runs from 6.30 rad/s in steps of 0.66 rad/s and reaches the
+    measured Omega_c = 14, 20.5, 27.5 rad/s in 12, 22, 33 steps (dry: 4.05 + k x 0.52 rad/s, Omega_c = 7, 11,
+    12.5 in 6, 14, 17 steps); the previous default (0.6 x eq. 10 at the largest r0, steps of 5 % of that:
+    3.03 + k x 0.25 rad/s) needed 44, 70, 97 (dry 16, 32, 38)."""
+    lo = estimated_speeds(model, grain_diameter, bead_diameter, max(r0), cohesion)[0]
+    hi = estimated_speeds(model, grain_diameter, bead_diameter, min(r0), cohesion)[1]
+    start = LADDER_START * lo
+    end = max(LADDER_END * hi, start * 1.01)
+    return start, (end - start) / LADDER_STEPS, end
 
 
 #: a grain displaced by more than this many radii is released from the body force (module doc)
@@ -310,11 +360,11 @@ def run_spin(workdir: Path, bed: Bed, case: SpinCase, np_ranks: int = 1, rest: n
     threshold = fraction * case.grains.radius
     phases, first_phase = spin_phases(case)
     dump_every = max(1, int(round(p.step_time / dt / 8)))
-    box = _box(bed, vcase)
-    types, diam, rho, pos = _atoms(bed, rest, vcase)
-    write_data(workdir / "spin.data", box, types, diam, rho, pos)
+    cell = box(bed, vcase)
+    types, diam, rho, pos = atoms(bed, rest, vcase)
+    write_data(workdir / "spin.data", cell, types, diam, rho, pos)
     bond = case.bond
-    deck = Deck(box=box, data_file="spin.data", timestep=dt, contact=case.contact, bond=bond,
+    deck = Deck(box=cell, data_file="spin.data", timestep=dt, contact=case.contact, bond=bond,
                 liggghts_surface_tension=liggghts_surface_tension(bond, case.grains.diameter, bed.spec.bead_diameter),
                 liquid_content=liquid_content(bond, case.grains.diameter, bed.spec.bead_diameter),
                 plate=bed.plate if bed.spec.kind == "monolayer" else None, phases=phases, dump_every=dump_every,
