@@ -99,6 +99,15 @@ class Bed:
         keep = self.positions[:, 2] + self.diameters / 2 >= lowest - m
         return Bed(self.spec, self.width, self.positions[keep], self.diameters[keep], self.plate)
 
+    def tiled(self, n: int) -> "Bed":
+        """The periodic bed repeated n x n times in x and y (a periodic bed n^2 times larger, no new pour)."""
+        if n <= 1:
+            return self
+        k = np.arange(n)
+        shifts = np.array([(i * self.width, j * self.width, 0.0) for i in k for j in k])
+        return Bed(self.spec, self.width * n, (self.positions[None] + shifts[:, None]).reshape(-1, 3),
+                   np.tile(self.diameters, n * n), self.plate)
+
     def within_reach(self, rest: np.ndarray, grain_diameter: float, fraction: float = 0.5,
                      margin: float | None = None) -> "Bed":
         """The beads a grain resting at one of ``rest`` (n x 3, m) can touch before it counts as moved.
