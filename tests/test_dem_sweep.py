@@ -180,3 +180,35 @@ def test_tiny_dem_study_runs_collects_and_resumes(tmp_path):
     r = subprocess.run(RESUSFOAM + ["study", str(spec)], capture_output=True, text=True, env=ENV, timeout=600)
     assert r.returncode == 0 and "1 done, 0 failed, 1 already done" in r.stdout, r.stdout + r.stderr
     assert list(out.glob("points/000_*/omega.csv"))[0].stat().st_mtime_ns in kept.values()
+
+
+@pytest.mark.dem
+@pytest.mark.foam   # the Slurm tests' marker (tests/test_study_slurm.py): a real single-node Slurm, root only
+@LIGGGHTS
+def test_tiny_dem_study_on_slurm_gives_the_local_results(tmp_path):
+    """The tiny 2-point DEM study run locally and with executor slurm (scripts/start-slurm.sh): one batch job per
+    point, the same omega_c, interval, Gamma_c and moved counts (serial LIGGGHTS is deterministic)."""
+    if os.geteuid() != 0:
+        pytest.skip("scripts/start-slurm.sh needs root (apt-get, munged, slurmctld, slurmd)")
+    r = subprocess.run(["bash", str(ROOT / "scripts" / "start-slurm.sh")], capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stdout + r.stderr
+    try:
+        rows = {}
+        for ex in ("local", "slurm"):
+            d = tmp_path / ex
+            d.mkdir()
+            (d / "s.toml").write_text(TINY)
+            p = subprocess.run(RESUSFOAM + ["study", str(d / "s.toml"), "--executor", ex], capture_output=True,
+                               text=True, env=ENV, timeout=900)
+            assert p.returncode == 0, p.stdout + p.stderr
+            rows[ex] = list(csv.DictReader((d / "out" / "results.csv").open()))
+        same = ("point", "seed", "status", "amplitudes", "omega_c", "lower", "upper", "gamma_c", "moved", "grains")
+        assert [{k: x[k] for k in same} for x in rows["local"]] == [{k: x[k] for k in same} for x in rows["slurm"]]
+        for x in rows["slurm"]:
+            st = json.loads((tmp_path / "slurm" / "out" / "points" / x["point"] / "point.json").read_text())
+            assert st["slurm_job"] and (tmp_path / "slurm" / "out" / "points" / x["point"] /
+                                        f"slurm-{st['slurm_job']}.out").is_file()
+        assert (tmp_path / "slurm" / "out" / "omega.csv").is_file()
+    finally:
+        if "started" in r.stderr:
+            subprocess.run(["bash", str(ROOT / "scripts" / "stop-slurm.sh")], check=True, timeout=120)
