@@ -447,7 +447,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = add_command(
         sub, "study", formatter_class=fmt,
         description="Run every point of the spec's grid/list as a clone of the base case (see "
-        "resusfoam.foam.study and cases/study-example/study.toml for the keys). Points run in parallel up to "
+        "resusfoam.foam.study and cases/study-example/study.toml for the keys), or, with kind = \"dem\", as a "
+        "`resusfoam dem vibrate` run (resusfoam.dem.sweep, cases/vibratingBed/fig89.toml; results: omega.csv, "
+        "fig8.png, fig9.png). Points run in parallel up to "
         "--jobs; finished points are never redone; an interrupted study resumes where it stopped; a failed "
         "point is recorded (status, error) and the others go on. Results: <study dir>/results.csv "
         "(u* at 10/50/90 % removal, CFD and 0D KMC, per point) and summary plots.")
