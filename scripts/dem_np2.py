@@ -26,6 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "lib"))
 import numpy as np  # noqa: E402
 
 from resusfoam.dem.beds import default_cache, get_bed  # noqa: E402
+from resusfoam.dem.dumps import read_frames  # noqa: E402
 from resusfoam.dem.params import BedSpec, Grains, VibrationCase, VibrationProtocol  # noqa: E402
 from resusfoam.dem.protocol import critical_frequency, run_vibration, settle_grains  # noqa: E402
 from resusfoam.process.groups import children_cpu  # noqa: E402
@@ -78,6 +79,13 @@ def main() -> int:
         inside = (y["lo"] <= x["wc"] <= (y["hi"] if math.isfinite(y["hi"]) else math.inf)) and \
                  (x["lo"] <= y["wc"] <= (x["hi"] if math.isfinite(x["hi"]) else math.inf))
         same = int(np.sum(x["res"].moved_step == y["res"].moved_step))
+        fx, fy = (read_frames(work / f"np{m}" / "grains.dump") for m in (b, n))
+        k = min(len(fx), len(fy))
+        dmax = max(float(np.abs(np.column_stack([p["x"], p["y"], p["z"]]) -
+                                np.column_stack([q["x"], q["y"], q["z"]])).max()) for p, q in zip(fx[:k], fy[:k]))
+        first = next((p.step for p, q in zip(fx[:k], fy[:k]) if not np.array_equal(p["x"], q["x"])), None)
+        print(f"np {n} vs np {b}: {k} common grain dumps (%.10g), largest position difference {dmax:.3g} m, "
+              f"first differing dump: {'none' if first is None else f'step {first}'}", flush=True)
         print(f"np {n} vs np {b}: omega_c {y['wc']:.4g} vs {x['wc']:.4g} rad/s, each inside the other's interval: "
               f"{'yes' if inside else 'NO'}; {same}/{len(x['res'].moved_step)} grains moved in the same ladder step; "
               f"speed-up {x['wall'] / y['wall']:.2f}x in wall time (CPU {y['cpu']:.0f} vs {x['cpu']:.0f} s)",
