@@ -167,7 +167,8 @@ def test_tiny_dem_study_runs_collects_and_resumes(tmp_path):
     for x, row in zip(res, rows):
         own = list(csv.DictReader((out / "points" / x["point"] / "omega.csv").open()))[0]
         assert {k: row[k] for k in own} == own                       # the point's CSV, collected as written
-        assert x["omega_c"] == own["omega_c"]
+        assert x["omega_c"] == own["omega_c"] and x["amplitude"] == own["amplitude"] == "0.001"
+        assert x["pooled_grains"] == own["grains"] == "4" and row["grains_param"] == "4"
         assert math.isfinite(float(own["omega_c"])) and 1.0 < float(own["gamma_c"]) < 6.0
         assert row["size_ratio"] == "2" and row["coverage"] == "0.4"
         assert not (out / "points" / x["point"] / "lock.json").exists()
@@ -202,7 +203,7 @@ def test_tiny_dem_study_on_slurm_gives_the_local_results(tmp_path):
                                text=True, env=ENV, timeout=900)
             assert p.returncode == 0, p.stdout + p.stderr
             rows[ex] = list(csv.DictReader((d / "out" / "results.csv").open()))
-        same = ("point", "seed", "status", "amplitudes", "omega_c", "lower", "upper", "gamma_c", "moved", "grains")
+        same = ("point", "seed", "status", "amplitude", "omega_c", "lower", "upper", "gamma_c", "moved", "pooled_grains")
         assert [{k: x[k] for k in same} for x in rows["local"]] == [{k: x[k] for k in same} for x in rows["slurm"]]
         for x in rows["slurm"]:
             st = json.loads((tmp_path / "slurm" / "out" / "points" / x["point"] / "point.json").read_text())

@@ -28,7 +28,8 @@ its LIGGGHTS), with ``--jobs 1`` (the study's ``jobs`` runs points side by side)
 
 Outputs: ``<point>/omega.csv`` (the command's CSV) and ``omega.png``; ``<directory>/omega.csv``: one row per
 point and amplitude, the point's parameters (resolved: ``grain_diameter``, ``size_ratio``, ``coverage``,
-``packing``) then every column of the point's CSV; ``omega.png`` (omega_c(A), every point) and, for labelled
+``packing``; one named like a CSV column gets ``_param``: ``grains_param`` per run) then every column of the
+point's CSV; ``omega.png`` (omega_c(A), every point) and, for labelled
 points, ``fig8.png`` (omega_c(A) per size ratio, one panel per coverage) and ``fig9.png`` (omega_c(theta), one
 series per amplitude).
 """
@@ -71,8 +72,9 @@ DEFAULTS: dict[str, Any] = {
     "no_cohesion": False, "surface_tension": 0.072, "hamaker": 6.5e-20, "rolling": 0.2, "steps_per_contact": 10.0,
     "settle_time": 0.08, "width": None, "layers": 3,
 }
-#: results.csv columns of a DEM point (one value per amplitude, joined by ';')
-RESULT_COLUMNS = ("amplitudes", "omega_c", "lower", "upper", "gamma_c", "moved", "grains", "wall_time")
+#: results.csv columns of a DEM point (one value per amplitude, joined by ';'; pooled_grains: grains x runs, the
+#: CSV's ``grains``; named apart from the point parameters ``amplitudes`` and ``grains`` beside them)
+RESULT_COLUMNS = ("amplitude", "omega_c", "lower", "upper", "gamma_c", "moved", "pooled_grains", "wall_time")
 #: the point's files
 PREPARED = "dem.json"
 OMEGA = "omega.csv"
@@ -240,8 +242,7 @@ def run_point(pdir: Path, on_spawn=None) -> tuple[dict[str, Any], dict[str, floa
     rows = read_omega(pdir / OMEGA)
     if not rows:
         raise RunFailure(f"dem vibrate wrote no rows to {pdir / OMEGA} (see {pdir / LOG})")
-    res = {"amplitudes": ";".join(r["amplitude"] for r in rows),
-           **{c: ";".join(r[c] for r in rows) for c in RESULT_COLUMNS[1:-1]}}
+    res = {c: ";".join(r["grains" if c == "pooled_grains" else c] for r in rows) for c in RESULT_COLUMNS[:-1]}
     return res, {"bed": t_bed, "dem vibrate": wall}
 
 
@@ -269,8 +270,9 @@ def collect(directory: Path, points: Sequence[tuple[str, dict[str, Any], dict[st
                "size_ratio": s["grain_diameter"] / s["bead_diameter"], "material": s["material"]}
         extra = {k: v for k, v in params.items() if k not in own and k != "amplitudes"}
         for r in read_omega(Path(directory) / "points" / slug / OMEGA):
-            rows.append({**own, **{k: (";".join(map(str, v)) if isinstance(v, list) else v)
-                                   for k, v in extra.items()}, **r})
+            # a parameter named like a CSV column (grains: per run; the CSV's: pooled over the runs) gets "_param"
+            rows.append({**own, **{(k + "_param" if k in r else k): (";".join(map(str, v)) if isinstance(v, list)
+                                                                      else v) for k, v in extra.items()}, **r})
     if not rows:
         return None
     columns: list[str] = []
