@@ -48,6 +48,9 @@ def main() -> int:
     ap.add_argument("--np", type=int, nargs="+", default=[1, 2], help="rank counts, the first is the baseline")
     ap.add_argument("--bed-cache", default=None, help="bed cache (default: $RESUSFOAM_DEM_CACHE or ~/.cache/resusfoam/dem)")
     ap.add_argument("--work", default="dem_np2.work", help="work directory (default: ./dem_np2.work)")
+    ap.add_argument("--settle-np", type=int, default=1, help="MPI ranks of the one settling (default 1)")
+    ap.add_argument("--settle-only", action="store_true",
+                    help="settle the grains and save their rest positions (WORK/rest-*.npy, reused by the next call)")
     a = ap.parse_args()
     spec = BedSpec(width=a.width, layers=3)
     case = VibrationCase(bed=spec, grains=Grains(count=a.grains), seed=a.seed,
@@ -59,7 +62,15 @@ def main() -> int:
     base = get_bed(spec, Path(a.bed_cache) if a.bed_cache else default_cache(), log=lambda s: print(s, flush=True))
     full = base.tiled(a.tile)
     top = base.trimmed(case.grains.diameter).tiled(a.tile)   # trimming commutes with tiling
-    rest = settle_grains(work, top, case, max(a.np))
+    saved = work / f"rest-tile{a.tile}-grains{a.grains}-seed{a.seed}.npy"
+    if saved.is_file():
+        rest = np.load(saved)
+    else:
+        rest = settle_grains(work, top, case, a.settle_np)
+        np.save(saved, rest)
+    if a.settle_only:
+        print(f"{a.grains} grains settled on {full.count} beads in {time.monotonic() - t0:.0f} s: {saved}")
+        return 0
     print(f"bed {full.count} beads ({full.width * 1e3:g} mm cell), {a.grains} grains settled in "
           f"{time.monotonic() - t0:.0f} s; ladder Gamma {a.gamma_start:g} x {a.ratio:g}^2k, {a.periods} periods",
           flush=True)

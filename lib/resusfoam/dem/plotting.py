@@ -72,6 +72,15 @@ def _bars(rows: Sequence[dict[str, Any]]) -> tuple[list[float], list[list[float]
     return w, [lo, hi]
 
 
+def _not_reached(ax, x: Sequence[float], rows: Sequence[dict[str, Any]], color) -> None:
+    """Points whose omega_c was not reached (fewer than half moved up to the ladder's top): an open triangle at the
+    interval's lower end (omega_c is above it)."""
+    pts = [(xi, _f(r["lower"])) for xi, r in zip(x, rows) if not math.isfinite(_f(r["omega_c"]))
+           and math.isfinite(_f(r["lower"]))]
+    if pts:
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "^", mfc="none", color=color, ms=8)
+
+
 def _save(fig, path: Path) -> None:
     import matplotlib.pyplot as plt
 
@@ -116,8 +125,9 @@ def plot_size_ratios(path: Path, rows: Sequence[dict[str, Any]]) -> None:
             if not rs:
                 continue
             w, e = _bars(rs)
-            ax.errorbar([_f(r["amplitude"]) * 1e3 + 0.06 * k for r in rs], w, yerr=e, marker="o", capsize=3,
-                        label=f"d/D = {ratio:g}")
+            x = [_f(r["amplitude"]) * 1e3 + 0.06 * k for r in rs]
+            line = ax.errorbar(x, w, yerr=e, marker="o", capsize=3, label=f"d/D = {ratio:g}")
+            _not_reached(ax, x, rs, line[0].get_color())
         ax.set_title(f"monolayer, theta = {theta:g}")
         ax.set_xlabel("A (mm)")
         ax.legend()
@@ -139,11 +149,13 @@ def plot_coverage(path: Path, rows: Sequence[dict[str, Any]]) -> None:
     for amp in sorted({_f(r["amplitude"]) for r in rows}):
         rs = sorted([r for r in rows if _f(r["amplitude"]) == amp], key=lambda r: _f(r["coverage"]))
         w, e = _bars(rs)
-        ax.errorbar([_f(r["coverage"]) for r in rs], w, yerr=e, marker="o", capsize=3, label=f"A = {amp * 1e3:g} mm")
+        x = [_f(r["coverage"]) for r in rs]
+        line = ax.errorbar(x, w, yerr=e, marker="o", capsize=3, label=f"A = {amp * 1e3:g} mm")
+        _not_reached(ax, x, rs, line[0].get_color())
     ax.axvline(RSA_JAMMING_COVERAGE, color="grey", lw=0.8, ls=":")
     ax.text(RSA_JAMMING_COVERAGE + 0.003, ax.get_ylim()[1], " RSA limit | lattice", va="top", fontsize=8,
             color="grey")
-    ax.set_xlabel("coverage theta")
+    ax.set_xlabel("coverage theta (open triangle: omega_c above it, not reached)")
     ax.set_ylabel(r"$\omega_c$ (rad/s)")
     ratios = sorted({round(_f(r["size_ratio"]), 3) for r in rows})
     ax.set_title(f"monolayer, d/D = {', '.join(f'{x:g}' for x in ratios)}")
