@@ -354,8 +354,10 @@ def _load_dem(p: Path, spec: dict[str, Any], out, jobs, executor) -> Study:
 
 
 def _slug(i: int, pt: dict[str, Any]) -> str:
-    parts = [f"{k.split('/')[-1]}-{'-'.join(f'{x:g}' if isinstance(x, float) else str(x) for x in v) if isinstance(v, list) else v}"
-             for k, v in pt.items()]
+    def word(v: Any) -> str:  # a list (a DEM point's amplitudes): its values joined by '-'
+        return "-".join(f"{x:g}" if isinstance(x, float) else str(x) for x in v) if isinstance(v, list) else str(v)
+
+    parts = [f"{k.split('/')[-1]}-{word(v)}" for k, v in pt.items()]
     s = re.sub(r"[^A-Za-z0-9_.=-]+", "_", "_".join(parts))[:60]
     return f"{i:03d}" + (f"_{s}" if s else "")
 
