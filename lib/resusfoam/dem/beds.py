@@ -76,15 +76,23 @@ class Bed:
         """Height (m) of the centre of a grain of ``grain_diameter`` lowered vertically at each (x, y) until it
         touches the first bead (or the plate)."""
         rg = grain_diameter / 2
+        xy = np.asarray(xy, dtype=float)
         out = np.full(len(xy), self.plate + rg)
+        # only the (point, bead) pairs within reach, found by a KD-tree (a dense point x bead array does not fit in
+        # memory for a tiled bed); the same arithmetic per pair as the dense form, so the same heights bit for bit
+        r_max = (rg + float(self.diameters.max()) / 2) * (1 + 1e-9)
         for dx in (-self.width, 0.0, self.width):
             for dy in (-self.width, 0.0, self.width):
                 c = self.positions[:, :2] + np.array([dx, dy])
-                rho2 = ((xy[:, None, :] - c[None, :, :]) ** 2).sum(axis=2)
-                reach = (rg + self.diameters[None, :] / 2) ** 2
-                h = np.where(rho2 < reach, self.positions[None, :, 2] + np.sqrt(np.maximum(reach - rho2, 0)),
-                             -np.inf)
-                out = np.maximum(out, h.max(axis=1))
+                near = cKDTree(c).query_ball_point(xy, r_max)
+                i = np.repeat(np.arange(len(xy)), [len(js) for js in near])
+                if not len(i):
+                    continue
+                j = np.concatenate([np.asarray(js, dtype=int) for js in near])
+                rho2 = ((xy[i] - c[j]) ** 2).sum(axis=1)
+                reach = (rg + self.diameters[j] / 2) ** 2
+                h = np.where(rho2 < reach, self.positions[j, 2] + np.sqrt(np.maximum(reach - rho2, 0)), -np.inf)
+                np.maximum.at(out, i, h)
         return out
 
     def trimmed(self, grain_diameter: float, margin: float | None = None) -> "Bed":
