@@ -3,7 +3,8 @@
 at 17 digits) and a dry stepped-frequency ladder (every grain moves in the same step, every sampled position equal
 at the dump's 10 digits, the same omega_c). The 9x bed's omega_c with its interval: scripts/dem_np2.py (docs/dem.md).
 
-Marked slow: two ranks on a 4 mm cell are ~5x slower than one (communication dominates): ~35 s in all.
+Marked slow: two ranks on a 4 mm cell are slower than one (communication dominates): 14 s on the idle machine,
+~50 s under load.
 """
 from __future__ import annotations
 
