@@ -51,7 +51,7 @@ from resusfoam.dem.beds import Bed, get_bed  # noqa: E402
 from resusfoam.dem.cohesion import liggghts_surface_tension, liquid_content  # noqa: E402
 from resusfoam.dem.deck import Deck, Phase, render, steps_for, write_data  # noqa: E402
 from resusfoam.dem.params import BedSpec, Grains, Numerics, VibrationCase  # noqa: E402
-from resusfoam.dem.protocol import _atoms, _box, _open_box, catch_plate, fast_options, settle_grains  # noqa: E402
+from resusfoam.dem.protocol import atom_arrays, periodic_box, open_box, catch_plate, fast_options, settle_grains  # noqa: E402
 from resusfoam.dem.run import run_deck  # noqa: E402
 from resusfoam.signals import install_signal_handlers  # noqa: E402
 
@@ -125,16 +125,16 @@ def main() -> int:
             c = case if not name0.endswith("dt10") else replace(case, numerics=Numerics(steps_per_contact=10))
             dt = c.timestep
             steps = steps_for(a.time, dt)
-            box = _box(bed, c)
+            box = periodic_box(bed, c)
             if name0.startswith("wiggle"):   # room below for the bed's downward stroke
                 box = (*box[:4], box[4] - 2 * amp, box[5])
             data = f"{name}.data"
             if name0.startswith("open"):
                 images = kept.images_within_reach(rest, c.grains.diameter)
-                box = _open_box(images, rest, c)
-                write_data(work / data, box, *_atoms(images, rest, c, wrap=False))
+                box = open_box(images, rest, c)
+                write_data(work / data, box, *atom_arrays(images, rest, c, wrap=False))
             else:
-                write_data(work / data, box, *_atoms(bed, rest, c))
+                write_data(work / data, box, *atom_arrays(bed, rest, c))
             common = dict(box=box, data_file=data, timestep=dt, contact=c.contact, bond=c.bond,
                           liggghts_surface_tension=liggghts_surface_tension(c.bond, 1e-3, spec.bead_diameter),
                           liquid_content=liquid_content(c.bond, 1e-3, spec.bead_diameter), final_file=None,

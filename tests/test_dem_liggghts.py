@@ -165,7 +165,7 @@ def test_trimmed_bed_gives_the_same_forces_at_rest_and_the_same_omega_c(tmp_path
     from resusfoam.dem.cohesion import liggghts_surface_tension, liquid_content
     from resusfoam.dem.deck import Deck, Phase, render, write_data
     from resusfoam.dem.dumps import read_last
-    from resusfoam.dem.protocol import _atoms, _box, _open_box, catch_plate, fast_options, settle_grains
+    from resusfoam.dem.protocol import atom_arrays, periodic_box, open_box, catch_plate, fast_options, settle_grains
     from resusfoam.dem.run import run_deck
 
     case = VibrationCase(bed=SMALL, grains=Grains(count=3), seed=4)
@@ -176,8 +176,8 @@ def test_trimmed_bed_gives_the_same_forces_at_rest_and_the_same_omega_c(tmp_path
     images = kept.images_within_reach(rest, case.grains.diameter)   # the open deck of dem vibrate
     forces = {}
     for name, b in (("full", bed), ("kept", kept), ("open", images)):
-        box = _open_box(b, rest, case) if b is images else _box(bed, case)
-        write_data(tmp_path / f"{name}.data", box, *_atoms(b, rest, case, wrap=b is not images))
+        box = open_box(b, rest, case) if b is images else periodic_box(bed, case)
+        write_data(tmp_path / f"{name}.data", box, *atom_arrays(b, rest, case, wrap=b is not images))
         deck = Deck(box=box, data_file=f"{name}.data", timestep=case.timestep, contact=case.contact, bond=case.bond,
                     liggghts_surface_tension=liggghts_surface_tension(case.bond, 1e-3, 500e-6),
                     liquid_content=liquid_content(case.bond, 1e-3, 500e-6), final_file=None, gravity=0.0,

@@ -75,7 +75,7 @@ class RunResult:
         return np.array([int(np.sum((ms >= 0) & (ms <= i))) for i in k])
 
 
-def _atoms(bed: Bed, grain_xyz: np.ndarray, case: VibrationCase, wrap: bool = True) -> tuple[np.ndarray, ...]:
+def atom_arrays(bed: Bed, grain_xyz: np.ndarray, case: VibrationCase, wrap: bool = True) -> tuple[np.ndarray, ...]:
     nb, ng = bed.count, len(grain_xyz)
     types = np.concatenate([np.full(nb, BED_TYPE), np.full(ng, GRAIN_TYPE)])
     diam = np.concatenate([bed.diameters, np.full(ng, case.grains.diameter)])
@@ -86,17 +86,17 @@ def _atoms(bed: Bed, grain_xyz: np.ndarray, case: VibrationCase, wrap: bool = Tr
     return types, diam, rho, pos
 
 
-def _open_box(images: Bed, grain_xyz: np.ndarray, case: VibrationCase) -> tuple[float, ...]:
+def open_box(images: Bed, grain_xyz: np.ndarray, case: VibrationCase) -> tuple[float, ...]:
     """Box of an open (non-periodic in x, y) deck holding the bead ``images`` and the grains, one grain diameter
     of room around them (its sides reflect a grain that has moved and wandered off, ``Deck.periodic``)."""
     r = np.concatenate([images.diameters / 2, np.full(len(grain_xyz), case.grains.radius)])
     xy = np.vstack([images.positions[:, :2], np.asarray(grain_xyz)[:, :2]])
     lo, hi = (xy - r[:, None]).min(axis=0) - case.grains.diameter, (xy + r[:, None]).max(axis=0) + case.grains.diameter
-    _, _, _, _, zlo, zhi = _box(images, case)
+    _, _, _, _, zlo, zhi = periodic_box(images, case)
     return (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]), zlo, zhi)
 
 
-def _box(bed: Bed, case: VibrationCase) -> tuple[float, ...]:
+def periodic_box(bed: Bed, case: VibrationCase) -> tuple[float, ...]:
     zlo = float(min(bed.plate, np.min(bed.positions[:, 2] - bed.diameters / 2))) - 1e-4
     zhi = bed.top + case.grains.diameter * 60  # room for hops; the deck also shrink-wraps the top
     return (0.0, bed.width, 0.0, bed.width, zlo, zhi)
@@ -109,6 +109,8 @@ def fast_options(bed: Bed, case: VibrationCase, periodic: bool = False) -> dict:
     ratio = separation_ratio(case.bond, case.grains.diameter, float(bed.diameters.min())) \
         if case.bond.cohesive else 1.05
     return dict(periodic=periodic, neighbor_every=5, max_separation_ratio=ratio)
+
+
 
 
 def catch_plate(bed: Bed, case: VibrationCase) -> float | None:
@@ -131,13 +133,13 @@ def settle_grains(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 
     n = case.grains.count
     xy = rng.uniform(0.0, bed.width, size=(n, 2))
     xyz = np.column_stack([xy, bed.resting_height(xy, case.grains.diameter) + 2e-6])
-    box = _box(bed, case)
+    box = periodic_box(bed, case)
     # only the rest positions matter here (dry, no vibration): t_c/10 at most
     dt = max(case.timestep, case.contact.contact_time(case.grains.mass) / 10.0)
     tau = 0.01
     speed_max = math.inf
     for r in range(rounds):
-        write_data(workdir / "settle.data", box, *_atoms(bed, xyz, case))
+        write_data(workdir / "settle.data", box, *atom_arrays(bed, xyz, case))
         deck = Deck(box=box, data_file="settle.data", timestep=dt, contact=case.contact, bond=None,
                     plate=bed.plate if bed.spec.kind == "monolayer" else None, viscous=case.grains.mass / tau,
                     phases=[Phase(steps_for(0.75 * case.protocol.settle_time, dt),
@@ -187,11 +189,11 @@ def run_vibration(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 
     dump_every = max(1, int(2 * math.pi / omegas[-1] / dt / case.numerics.samples_per_period))
     if trim:   # the kept beads at the periodic images next to each grain, in an open box (no ghost atoms)
         images = bed.images_within_reach(rest, case.grains.diameter, fraction)
-        box = _open_box(images, rest, case)
-        write_data(workdir / "vibrate.data", box, *_atoms(images, rest, case, wrap=False))
+        box = open_box(images, rest, case)
+        write_data(workdir / "vibrate.data", box, *atom_arrays(images, rest, case, wrap=False))
     else:
-        box = _box(bed, case)
-        write_data(workdir / "vibrate.data", box, *_atoms(bed, rest, case))
+        box = periodic_box(bed, case)
+        write_data(workdir / "vibrate.data", box, *atom_arrays(bed, rest, case))
     bond = case.bond
     threshold = fraction * case.grains.radius
     deck = Deck(box=box, data_file="vibrate.data", timestep=dt, contact=case.contact, bond=bond,
@@ -285,8 +287,8 @@ def run_still(workdir: Path, bed: Bed, case: VibrationCase, duration: float, np_
     rest = settle_grains(workdir, bed, case, np_ranks)
     dt = case.timestep
     steps = steps_for(duration, dt)
-    box = _box(bed, case)
-    write_data(workdir / "still.data", box, *_atoms(bed, rest, case))
+    box = periodic_box(bed, case)
+    write_data(workdir / "still.data", box, *atom_arrays(bed, rest, case))
     bond = case.bond
     deck = Deck(box=box, data_file="still.data", timestep=dt, contact=case.contact, bond=bond,
                 liggghts_surface_tension=liggghts_surface_tension(bond, case.grains.diameter, bed.spec.bead_diameter),
