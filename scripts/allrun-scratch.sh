@@ -1,4 +1,4 @@
-# Sourced by a case's Allrun right after `cd "${0%/*}"`: a run never edits tracked files.
+# Sourced by a case's Allrun right after `cd "$(dirname "$0")"`: a run never edits tracked files.
 # When the case directory is tracked by git (a case of this repository, not a copy of it), the Allrun re-runs
 # itself on a scratch copy of the inputs in ./run (ignored by git; ./Allclean removes it) and the results land
 # there; a copy of the case (cp -r cases/X /somewhere) runs in place as before. A second ./Allrun continues in

@@ -15,10 +15,12 @@ ALLRUNS = sorted(p for p in (ROOT / "cases").glob("*/Allrun"))
 
 
 @pytest.mark.parametrize("script", ALLRUNS, ids=[p.parent.name for p in ALLRUNS])
-@pytest.mark.parametrize("where", ["root", "elsewhere"])
+@pytest.mark.parametrize("where", ["root", "elsewhere", "inside"])
 def test_allrun_help_from_any_directory(script: Path, where: str, tmp_path: Path) -> None:
-    cwd = ROOT if where == "root" else tmp_path
-    arg = str(script.relative_to(ROOT)) if where == "root" else str(script)
+    # from the repository root (a relative path), from another directory (an absolute path), and from the case's
+    # own folder as `bash Allrun` (no slash in $0: `cd "${0%/*}"` failed there, `cd "$(dirname "$0")"` does not)
+    cwd = {"root": ROOT, "elsewhere": tmp_path, "inside": script.parent}[where]
+    arg = {"root": str(script.relative_to(ROOT)), "elsewhere": str(script), "inside": script.name}[where]
     done = subprocess.run(["bash", arg, "--help"], cwd=cwd, capture_output=True, text=True, timeout=30)
     assert done.returncode == 0, done.stderr
     header = script.read_text().splitlines()[1]          # the line after the shebang: "# cases/X: ..."
