@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from resusfoam.errors import InputError
-from resusfoam.foam import run
+from resusfoam.foam import environment as run   # repo_root lives in foam/environment (foam/run used to re-export it)
 
 
 def test_repo_root_from_the_environment(monkeypatch, tmp_path):
