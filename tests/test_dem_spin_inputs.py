@@ -230,3 +230,18 @@ def test_help_is_light_and_explains_every_option():
                 "--step-time", "--spinup-time", "--fraction", "--out", "--plot"):
         assert opt in p.stdout
     assert "Coriolis" in p.stdout and "rad/s" in p.stdout
+
+
+def test_bond_run_is_compared_with_eq16_at_the_bond_pull_off():
+    """`--cohesion bond` is compared with eq. 16 at the DEM bond's own pull-off force (as its ladder), not eq. 17's
+    F_a; eqs. 10 and 13 carry no adhesion and do not change; eq17 runs keep the model itself."""
+    from resusfoam.dem.spin import estimated_speeds, level_model
+
+    r0 = 0.1
+    bond, eq17 = (model_speeds(_case(cohesion=c), r0) for c in ("bond", "eq17"))
+    assert bond["omega_adhesion"] == pytest.approx(estimated_speeds(MODEL, 1e-3, 500e-6, r0, "bond")[0], rel=1e-9)
+    assert eq17["omega_adhesion"] == pytest.approx(estimated_speeds(MODEL, 1e-3, 500e-6, r0, "eq17")[0], rel=1e-9)
+    assert bond["omega_adhesion"] > eq17["omega_adhesion"]
+    for lv in ("normal", "friction"):
+        assert bond[f"omega_{lv}"] == eq17[f"omega_{lv}"]
+    assert level_model(_case(cohesion="eq17")) is MODEL

@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Sequence
 
@@ -407,14 +407,28 @@ def critical_speeds(runs: Sequence[SpinResult], r0: float) -> tuple[float, float
     return wc, lo, hi, n, k
 
 
+def level_model(case: SpinCase) -> CentrifugeModel:
+    """The centrifuge model the DEM run is compared with: for ``bond`` its eq. 16 takes the DEM bond's own pull-off
+    force per contact as F_a (Table 2's capillary + van der Waals, not eq. 17's: eq. 17 is linear in W_a, so W_a is
+    scaled by their ratio), as the default ladder does (:func:`estimated_speeds`); otherwise the model itself."""
+    if case.cohesion != "bond":
+        return case.model
+    d, db = case.grains.diameter, case.model.bead_diameter
+    fa_bond = spin_bond("bond", case.model, d, db).pull_off_force(d, db)
+    scale = fa_bond / float(case.model.adhesion_force(d))
+    return replace(case.model, work_of_adhesion=float(case.model.work_of_adhesion) * scale)  # type: ignore[arg-type]
+
+
 def model_speeds(case: SpinCase, r0: float) -> dict[str, float]:
     """The three levels at ``r0``: the static thresholds ``omega_<level>`` = sqrt(a_c/r0) of eqs. 10, 13, 16
-    and ``ramp_<level>``, Omega_c of the model's ramp run with the DEM's ladder (post-release travel included)."""
+    and ``ramp_<level>``, Omega_c of the model's ramp run with the DEM's ladder (post-release travel included);
+    eq. 16 with the F_a of the run's cohesion (:func:`level_model`)."""
     out: dict[str, float] = {}
     d = case.grains.diameter
+    model = level_model(case)
     for level in LEVELS:
-        out[f"omega_{level}"] = float(case.model.critical_angular_velocity(d, r0, level))  # type: ignore[arg-type]
-        res = angular_velocity_ramp(case.model, d, r0, level, case.protocol.ramp())  # type: ignore[arg-type]
+        out[f"omega_{level}"] = float(model.critical_angular_velocity(d, r0, level))  # type: ignore[arg-type]
+        res = angular_velocity_ramp(model, d, r0, level, case.protocol.ramp())  # type: ignore[arg-type]
         out[f"ramp_{level}"] = float(res.omega_c[0])
     return out
 
