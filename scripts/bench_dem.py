@@ -64,16 +64,6 @@ def cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def tile(bed: Bed, n: int) -> Bed:
-    """The periodic ``bed`` repeated n x n times (a periodic bed n^2 times larger)."""
-    if n <= 1:
-        return bed
-    k = np.arange(n)
-    shifts = np.array([(i * bed.width, j * bed.width, 0.0) for i in k for j in k])
-    return Bed(bed.spec, bed.width * n, (bed.positions[None] + shifts[:, None]).reshape(-1, 3),
-               np.tile(bed.diameters, n * n), bed.plate)
-
-
 def breakdown(log: Path) -> dict[str, float]:
     """LIGGGHTS' timing breakdown of the last ``run`` in ``log``: section -> % of the loop time."""
     out: dict[str, float] = {}
@@ -111,8 +101,8 @@ def main() -> int:
         work.mkdir(parents=True, exist_ok=True)
         t0 = time.monotonic()
         full = get_bed(spec, Path(a.bed_cache) if a.bed_cache else work, log=lambda s: print(s, flush=True))
-        top = tile(full.trimmed(case.grains.diameter), a.tile)   # trimming commutes with tiling
-        full = tile(full, a.tile)
+        top = full.trimmed(case.grains.diameter).tiled(a.tile)   # trimming commutes with tiling
+        full = full.tiled(a.tile)
         print(f"bed: {full.count} beads ({time.monotonic() - t0:.0f} s to get it)", flush=True)
         rest = settle_grains(work, top, case)
         kept = top.within_reach(rest, case.grains.diameter)
