@@ -20,6 +20,12 @@ Table 2 law, the grain-bead capillary bond), ``--grains`` settled 1 mm glass gra
   grains feel g;
 * ``wiggle-full``: the whole bed moved so.
 
+``--liggghts BIN [BIN ...]`` runs every variant with each LIGGGHTS binary (default: ``liggghts`` on the PATH,
+Debian's): ``--liggghts liggghts .cache/liggghts-opt/bin/liggghts`` compares Debian's build with the one of
+scripts/build-liggghts-optimised.sh (the same source with resusfoam.dem's contact models in LIGGGHTS' optimised
+whitelist). Runs of one variant with different binaries must end with the same grain positions: the largest
+difference is reported (m).
+
 ``--repeat N`` runs the variant list N times, interleaved (under a shared load the CPU time of one run varies by
 ~20 %), and reports the fastest and the median run of each.
 
@@ -30,14 +36,16 @@ the ratio of each to the baseline in the same run. ``--np 1 2`` runs every varia
 ``--grains`` 9x too). SIGTERM/SIGHUP/
 Ctrl-C stop the running LIGGGHTS process group (resusfoam.signals + the project's runner).
 Usage: scripts/bench_dem.py [--width 0.012] [--grains 30] [--time 0.02] [--np 1 [2]] [--tile N] [--bed-cache DIR]
-       [--variants ...]
+       [--variants ...] [--liggghts BIN [BIN ...]]
 """
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import resource
 import sys
+import shutil
 import tempfile
 import time
 from dataclasses import replace
@@ -62,6 +70,14 @@ SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 def cpu() -> float:
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
     return r.ru_utime + r.ru_stime
+
+
+def final_positions(path: Path) -> np.ndarray:
+    """Positions (m) of the moving atoms in a ``write_dump ... custom id type radius x y z ...`` file, sorted by id."""
+    lines = path.read_text().splitlines()
+    start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
+    data = np.array([[float(v) for v in l.split()[:6]] for l in lines[start:] if l.strip()])
+    return data[np.argsort(data[:, 0])][:, 3:6]
 
 
 def breakdown(log: Path) -> dict[str, float]:
@@ -92,7 +108,16 @@ def main() -> int:
     ap.add_argument("--keep", default=None, help="keep the decks and logs in this directory")
     ap.add_argument("--repeat", type=int, default=1,
                     help="run the variants this many times, interleaved; report the fastest and the median (default 1)")
+    ap.add_argument("--liggghts", nargs="+", default=["liggghts"], metavar="BIN",
+                    help="LIGGGHTS binaries to run every variant with (default: liggghts, Debian's); names after the "
+                         "first get @<folder> in the variant name, e.g. open-dt10@liggghts-opt")
     a = ap.parse_args()
+    exes = []
+    for b in a.liggghts:
+        path = shutil.which(b)
+        if path is None:
+            ap.error(f"--liggghts: {b} is not an executable (build one with scripts/build-liggghts-optimised.sh)")
+        exes.append(str(Path(path).resolve()))
     spec = BedSpec(width=a.width or None, layers=a.layers)
     case = VibrationCase(bed=spec, grains=Grains(count=a.grains), numerics=Numerics(steps_per_contact=20))
     amp, om = 1e-3, 300.0
@@ -108,9 +133,12 @@ def main() -> int:
         kept = top.within_reach(rest, case.grains.diameter)
         print(f"within reach of the {a.grains} grains: {kept.count} of {full.count} beads", flush=True)
         rows: dict[str, list[dict]] = {}
-        plan = [(v, p) for v in dict.fromkeys(a.variants) for p in a.np]
-        for rep, (name0, nproc) in [(r, x) for r in range(a.repeat) for x in plan]:
-            name = name0 if len(a.np) == 1 else f"{name0}-np{nproc}"
+        plan = [(v, p, e) for v in dict.fromkeys(a.variants) for p in a.np for e in range(len(exes))]
+        finals: dict[str, dict[int, np.ndarray]] = {}
+        for rep, (name0, nproc, ie) in [(r, x) for r in range(a.repeat) for x in plan]:
+            variant = name0 if len(a.np) == 1 else f"{name0}-np{nproc}"
+            name = variant if ie == 0 else f"{variant}@{Path(exes[ie]).parent.parent.name}"
+            os.environ["RESUSFOAM_LIGGGHTS"] = exes[ie]
             bed = full if name0 in ("old", "full", "wiggle-full") else kept
             c = case if not name0.endswith("dt10") else replace(case, numerics=Numerics(steps_per_contact=10))
             dt = c.timestep
@@ -127,7 +155,7 @@ def main() -> int:
                 write_data(work / data, box, *atom_arrays(bed, rest, c))
             common = dict(box=box, data_file=data, timestep=dt, contact=c.contact, bond=c.bond,
                           liggghts_surface_tension=liggghts_surface_tension(c.bond, 1e-3, spec.bead_diameter),
-                          liquid_content=liquid_content(c.bond, 1e-3, spec.bead_diameter), final_file=None,
+                          liquid_content=liquid_content(c.bond, 1e-3, spec.bead_diameter), final_file=f"{name}.final",
                           thermo_every=10**8, catch=catch_plate(bed, c) if bed is kept else None)
             if name0.startswith("wiggle"):
                 if common["catch"] is not None:
@@ -150,11 +178,19 @@ def main() -> int:
             row = dict(wall=w, cpu=cs, steps=steps, dt=dt, atoms=atoms, per_sim=cs / a.time,
                        br=breakdown(work / f"log.{name}"))
             rows.setdefault(name, []).append(row)
+            finals.setdefault(variant, {})[ie] = final_positions(work / f"{name}.final")
             br = " ".join(f"{k} {row['br'].get(k, float('nan')):.0f}%" for k in SECTIONS)
             print(f"[{rep + 1}/{a.repeat}] {name}: {atoms} atoms, dt {dt:.3g} s, {steps} steps in {cs:.1f} s CPU ({w:.1f} s wall): "
                   f"{steps / cs:,.0f} steps/s, {steps * atoms / cs:,.3g} particle-steps/s "
                   f"({steps * a.grains / cs:,.3g} grain-steps/s); {cs / a.time:.0f} s CPU per simulated second; "
                   f"{br}", flush=True)
+        for variant, by_exe in finals.items():
+            if len(by_exe) > 1:
+                ref = by_exe[0]
+                diff = max(float(np.abs(x - ref).max()) if x.shape == ref.shape else float("inf")
+                           for x in by_exe.values())
+                print(f"  {variant}: largest difference of the final grain positions between the binaries "
+                      f"{diff:.3g} m", flush=True)
         base = next(iter(rows))
         best = {n: min(rs, key=lambda r: r["cpu"]) for n, rs in rows.items()}
         median = {n: float(np.median([r["cpu"] for r in rs])) for n, rs in rows.items()}
