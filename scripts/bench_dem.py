@@ -72,6 +72,17 @@ def cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
+def cpu_model() -> str:
+    """The processor's name and clock from /proc/cpuinfo ('unknown' elsewhere)."""
+    try:
+        info = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return "unknown"
+    name = re.search(r"^model name\s*:\s*(.*)$", info, flags=re.M)
+    mhz = re.search(r"^cpu MHz\s*:\s*([0-9.]+)", info, flags=re.M)
+    return (name.group(1).strip() if name else "unknown") + (f", {float(mhz.group(1)):.0f} MHz" if mhz else "")
+
+
 def final_positions(path: Path) -> np.ndarray:
     """Positions (m) of the moving atoms in a ``write_dump ... custom id type radius x y z ...`` file, sorted by id."""
     lines = path.read_text().splitlines()
@@ -118,6 +129,8 @@ def main() -> int:
         if path is None:
             ap.error(f"--liggghts: {b} is not an executable (build one with scripts/build-liggghts-optimised.sh)")
         exes.append(str(Path(path).resolve()))
+    print(f"machine: {cpu_model()}; the CPU seconds of one deck differ between machines (compare ratios in one run)",
+          flush=True)
     spec = BedSpec(width=a.width or None, layers=a.layers)
     case = VibrationCase(bed=spec, grains=Grains(count=a.grains), numerics=Numerics(steps_per_contact=20))
     amp, om = 1e-3, 300.0
@@ -129,7 +142,10 @@ def main() -> int:
         top = full.trimmed(case.grains.diameter).tiled(a.tile)   # trimming commutes with tiling
         full = full.tiled(a.tile)
         print(f"bed: {full.count} beads ({time.monotonic() - t0:.0f} s to get it)", flush=True)
+        c0, w0 = cpu(), time.monotonic()
         rest = settle_grains(work, top, case)
+        print(f"settling the {a.grains} grains (once per point, before its vibration): {cpu() - c0:.1f} s CPU "
+              f"({time.monotonic() - w0:.1f} s wall)", flush=True)
         kept = top.within_reach(rest, case.grains.diameter)
         print(f"within reach of the {a.grains} grains: {kept.count} of {full.count} beads", flush=True)
         rows: dict[str, list[dict]] = {}
@@ -177,13 +193,15 @@ def main() -> int:
             atoms = (images.count if name0.startswith("open") else bed.count) + a.grains
             row = dict(wall=w, cpu=cs, steps=steps, dt=dt, atoms=atoms, per_sim=cs / a.time,
                        br=breakdown(work / f"log.{name}"))
+            loop = ("generic pair loop (not whitelisted)" if "not located in any whitelist" in
+                    (work / f"log.{name}").read_text(errors="replace") else "optimised pair loop")
             rows.setdefault(name, []).append(row)
             finals.setdefault(variant, {})[ie] = final_positions(work / f"{name}.final")
             br = " ".join(f"{k} {row['br'].get(k, float('nan')):.0f}%" for k in SECTIONS)
             print(f"[{rep + 1}/{a.repeat}] {name}: {atoms} atoms, dt {dt:.3g} s, {steps} steps in {cs:.1f} s CPU ({w:.1f} s wall): "
                   f"{steps / cs:,.0f} steps/s, {steps * atoms / cs:,.3g} particle-steps/s "
                   f"({steps * a.grains / cs:,.3g} grain-steps/s); {cs / a.time:.0f} s CPU per simulated second; "
-                  f"{br}", flush=True)
+                  f"{br}; {loop}", flush=True)
         for variant, by_exe in finals.items():
             if len(by_exe) > 1:
                 ref = by_exe[0]

@@ -7,12 +7,14 @@
 # runtime by up to 20%" in the log). The Debian build's list has no combination of Table 2's hooke/stiffness with
 # tangential history and rolling friction cdt, with or without the washino capillary cohesion (checked with
 # nm -DC on libliggghts.so). This script writes a whitelist with exactly the combinations resusfoam.dem uses.
+# Measured (scripts/bench_dem.py --liggghts liggghts .cache/liggghts-opt/bin/liggghts, 1 s of vibration): 1.02-1.04x
+# faster than Debian's binary, with identical final grain positions; not the 20 % LIGGGHTS' warning suggests.
 #
 # Result: .cache/liggghts-opt/bin/liggghts. Use it with
 #     export RESUSFOAM_LIGGGHTS=$PWD/.cache/liggghts-opt/bin/liggghts
 # Nothing else changes: the same decks, the same physics (scripts/bench_dem.py --liggghts compares both binaries
 # on the same point, results and CPU time). Optional: the tests and the tutorial use Debian's binary.
-# Needs the deb-src entry that scripts/install-openfoam.sh adds, cmake, mpicxx. About 10-20 min on 2 cores.
+# Needs the deb-src entry that scripts/install-openfoam.sh adds, cmake, mpicxx. About 10 min on 2 cores.
 # Options: --jobs N (parallel compile jobs, default: number of cores), --force (rebuild from scratch).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -26,7 +28,7 @@ while [ $# -gt 0 ]; do
     case "$1" in
         --jobs) JOBS="$2"; shift 2 ;;
         --force) FORCE=1; shift ;;
-        -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
         *) echo "build-liggghts-optimised: unknown option $1 (see --help)" >&2; exit 2 ;;
     esac
 done
@@ -36,6 +38,7 @@ SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
 if [ "$FORCE" = 0 ] && [ -x "$PREFIX/bin/liggghts" ]; then
     log "already built: $PREFIX/bin/liggghts (--force rebuilds)"; exit 0
 fi
+[ "$FORCE" = 0 ] || rm -rf "$BUILD" "$PREFIX/bin"
 for p in cmake g++ mpicxx; do
     command -v "$p" >/dev/null || { log "apt-get install cmake g++ libopenmpi-dev"
         $SUDO apt-get update -qq; DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq cmake g++ libopenmpi-dev >/dev/null; break; }
