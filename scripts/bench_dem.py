@@ -43,7 +43,6 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import resource
 import sys
 import shutil
 import tempfile
@@ -61,15 +60,11 @@ from resusfoam.dem.deck import Deck, Phase, render, steps_for, write_data  # noq
 from resusfoam.dem.params import BedSpec, Grains, Numerics, VibrationCase  # noqa: E402
 from resusfoam.dem.protocol import atom_arrays, periodic_box, open_box, catch_plate, fast_options, settle_grains  # noqa: E402
 from resusfoam.dem.run import run_deck  # noqa: E402
+from resusfoam.process.groups import children_cpu as cpu  # noqa: E402
 from resusfoam.signals import install_signal_handlers  # noqa: E402
 
 VARIANTS = ("old", "full", "trimmed", "trimmed-dt10", "open-dt10", "wiggle", "wiggle-full")
 SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
-
-
-def cpu() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
 
 
 def cpu_model() -> str:
