@@ -75,6 +75,10 @@ class RunResult:
         return np.array([int(np.sum((ms >= 0) & (ms <= i))) for i in k])
 
 
+#: a grain slower than this at the end of a settling round is at rest, m/s
+SETTLED_SPEED = 1e-3
+
+
 def atom_arrays(bed: Bed, grain_xyz: np.ndarray, case: VibrationCase, wrap: bool = True) -> tuple[np.ndarray, ...]:
     nb, ng = bed.count, len(grain_xyz)
     types = np.concatenate([np.full(nb, BED_TYPE), np.full(ng, GRAIN_TYPE)])
@@ -121,12 +125,16 @@ def catch_plate(bed: Bed, case: VibrationCase) -> float | None:
     return float(np.min(bed.positions[:, 2] - bed.diameters / 2))
 
 
-def settle_grains(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 1, rounds: int = 4) -> np.ndarray:
+def settle_grains(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 1, rounds: int = 4,
+                  replacements: int = 3, log: Callable[[str], None] | None = None) -> np.ndarray:
     """Random stable rest positions (n x 3, m) of the grains on ``bed`` (LIGGGHTS, gravity, no cohesion).
 
     Each round settles for ``settle_time`` (a drag for 3/4 of it, none for the last quarter); grains still
     faster than 1 mm/s at its end (perched on a bead top, still rolling) get another round from where they
-    are, at rest, up to ``rounds`` rounds."""
+    are, at rest, up to ``rounds`` rounds. A grain that has not come to rest after ``rounds`` rounds (rocking
+    in a pocket or on a saddle) is placed again at a new random position (the same seeded generator), and the
+    settling resumes for up to ``rounds`` more rounds, up to ``replacements`` times; grains at rest keep their
+    positions. (Runs that settle within the first ``rounds`` rounds are unchanged by the re-placement.)"""
     from .run import run_deck
 
     rng = np.random.default_rng([case.seed, 7])
@@ -137,27 +145,38 @@ def settle_grains(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 
     # only the rest positions matter here (dry, no vibration): t_c/10 at most
     dt = max(case.timestep, case.contact.contact_time(case.grains.mass) / 10.0)
     tau = 0.01
-    speed_max = math.inf
-    for r in range(rounds):
-        write_data(workdir / "settle.data", box, *atom_arrays(bed, xyz, case))
-        deck = Deck(box=box, data_file="settle.data", timestep=dt, contact=case.contact, bond=None,
-                    plate=bed.plate if bed.spec.kind == "monolayer" else None, viscous=case.grains.mass / tau,
-                    phases=[Phase(steps_for(0.75 * case.protocol.settle_time, dt),
-                                  label="settle grains (drag, no cohesion)"),
-                            Phase(steps_for(0.25 * case.protocol.settle_time, dt), label="settle grains (no drag)",
-                                  pre="unfix drag")],
-                    final_file="settled.dump", thermo_every=10**8)
-        (workdir / "in.settle").write_text(render(deck))
-        run_deck(workdir / "in.settle", workdir, f"settle{r}", np_ranks)
-        fr = read_last(workdir / "settled.dump")
-        if len(fr["x"]) != n:
-            raise RunFailure(f"grain settling lost grains ({len(fr['x'])} of {n} left)")
-        xyz = np.column_stack([fr["x"], fr["y"], fr["z"]])
-        speed_max = float(np.sqrt(fr["vx"] ** 2 + fr["vy"] ** 2 + fr["vz"] ** 2).max())
-        if speed_max <= 1e-3:
-            return xyz
-    raise RunFailure(f"grains did not settle in {rounds} x {case.protocol.settle_time:g} s: largest speed "
-                     f"{speed_max:.3g} m/s (raise `settle_time`)")
+    speed = np.full(n, math.inf)
+    k = 0
+    for attempt in range(replacements + 1):
+        if attempt:
+            moving = speed > SETTLED_SPEED
+            new_xy = rng.uniform(0.0, bed.width, size=(int(moving.sum()), 2))
+            xyz[moving] = np.column_stack([new_xy, bed.resting_height(new_xy, case.grains.diameter) + 2e-6])
+            if log is not None:
+                log(f"  {int(moving.sum())} grain(s) still moving after {k} settling rounds (up to "
+                    f"{float(speed.max()):.3g} m/s): placed again at new random positions")
+        for _ in range(rounds):
+            write_data(workdir / "settle.data", box, *atom_arrays(bed, xyz, case))
+            deck = Deck(box=box, data_file="settle.data", timestep=dt, contact=case.contact, bond=None,
+                        plate=bed.plate if bed.spec.kind == "monolayer" else None, viscous=case.grains.mass / tau,
+                        phases=[Phase(steps_for(0.75 * case.protocol.settle_time, dt),
+                                      label="settle grains (drag, no cohesion)"),
+                                Phase(steps_for(0.25 * case.protocol.settle_time, dt), label="settle grains (no drag)",
+                                      pre="unfix drag")],
+                        final_file="settled.dump", thermo_every=10**8)
+            (workdir / "in.settle").write_text(render(deck))
+            run_deck(workdir / "in.settle", workdir, f"settle{k}", np_ranks)
+            k += 1
+            fr = read_last(workdir / "settled.dump")
+            if len(fr["x"]) != n:
+                raise RunFailure(f"grain settling lost grains ({len(fr['x'])} of {n} left)")
+            xyz = np.column_stack([fr["x"], fr["y"], fr["z"]])
+            speed = np.sqrt(fr["vx"] ** 2 + fr["vy"] ** 2 + fr["vz"] ** 2)
+            if float(speed.max()) <= SETTLED_SPEED:
+                return xyz
+    raise RunFailure(f"grains did not settle in {k} rounds of {case.protocol.settle_time:g} s, with {replacements} "
+                     f"re-placements of the moving ones: largest speed {float(speed.max()):.3g} m/s "
+                     "(raise `settle_time`)")
 
 
 def run_vibration(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 1,
@@ -172,7 +191,7 @@ def run_vibration(workdir: Path, bed: Bed, case: VibrationCase, np_ranks: int = 
     full = bed
     bed = bed.trimmed(case.grains.diameter)
     if rest is None:
-        rest = settle_grains(workdir, bed, case, np_ranks)
+        rest = settle_grains(workdir, bed, case, np_ranks, log=log)
     if trim:
         bed = bed.within_reach(rest, case.grains.diameter, fraction)
     p = case.protocol

@@ -352,7 +352,7 @@ def run_spin(workdir: Path, bed: Bed, case: SpinCase, np_ranks: int = 1, rest: n
     bed = bed.trimmed(case.grains.diameter)
     vcase = case.settle_case()
     if rest is None:
-        rest = settle_grains(workdir, bed, vcase, np_ranks)
+        rest = settle_grains(workdir, bed, vcase, np_ranks, log=log)
     p = case.protocol
     dt = case.timestep
     omegas = p.omegas()
