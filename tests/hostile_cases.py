@@ -242,6 +242,32 @@ CASES += [
     ("case", "run-face-history-below-deltaT", ["run", "{case_fh}", "--quiet"], ["faceHistoryInterval", "deltaT"]),
 ]
 
+# ---------------------------------------------------------------------------------------- dem vibrate / dem spin
+# (the hostile trial of issue 20's commands: each was silently replaced by the preset, or ended in an "unexpected
+# ...Error" with exit 1, or named the wrong option; all are refused before LIGGGHTS starts)
+DEMV = ["dem", "vibrate", "--substrate", "monolayer", "--bead-diameter", "1e-3", "--coverage", "0.4", "--width", "6e-3",
+        "--grain-diameter", "2e-3", "--grains", "4", "--no-cohesion", "--quick", "--amplitudes", "1e-3"]
+DEMS = ["dem", "spin", "--substrate", "monolayer", "--bead-diameter", "1e-3", "--coverage", "0.4", "--width", "6e-3",
+        "--grain-diameter", "2e-3", "--grains-per-r0", "2", "--cohesion", "none", "--r0", "0.04"]
+CASES += [
+    ("value", "dem-vibrate-jobs-0", [*DEMV, "--jobs", "0", "--out", "{o}/w.csv"], ["--jobs", ">= 1"]),
+    ("value", "dem-vibrate-jobs-negative", [*DEMV, "--jobs=-1", "--out", "{o}/w.csv"], ["--jobs", ">= 1"]),
+    ("value", "dem-vibrate-runs-0", [*DEMV, "--runs", "0", "--out", "{o}/w.csv"], ["--runs", ">= 1"]),
+    ("value", "dem-vibrate-runs-negative", [*DEMV, "--runs=-1", "--out", "{o}/w.csv"], ["--runs", ">= 1"]),
+    ("value", "dem-vibrate-periods-0", [*DEMV, "--periods", "0", "--out", "{o}/w.csv"], ["--periods", ">= 1"]),
+    ("value", "dem-vibrate-ratio-0", [*DEMV, "--ratio", "0", "--out", "{o}/w.csv"], ["--ratio", "(1, 3]"]),
+    ("value", "dem-vibrate-rolling-2", [*DEMV, "--rolling", "2", "--out", "{o}/w.csv"], ["--rolling", "[0, 1]"]),
+    ("value", "dem-vibrate-bed-seed-negative", [*DEMV, "--bed-seed=-1", "--out", "{o}/w.csv"], ["--bed-seed", ">= 0"]),
+    ("value", "dem-vibrate-amplitude-repeated", [*DEMV, "1e-3", "--out", "{o}/w.csv"], ["--amplitudes", "distinct"]),
+    ("value", "dem-spin-bed-seed-negative", [*DEMS, "--bed-seed=-1", "--out", "{o}/s.csv"], ["--bed-seed", ">= 0"]),
+    ("output", "dem-vibrate-work-is-a-file", [*DEMV, "--out", "{o}/w.csv", "--work", "{blocker}"], ["--work", "blocker"]),
+    ("output", "dem-vibrate-bed-cache-is-a-file", [*DEMV, "--out", "{o}/w.csv", "--bed-cache", "{blocker}"],
+     ["--bed-cache", "blocker"]),
+    ("output", "dem-vibrate-plot-is-the-work-dir", [*DEMV, "--out", "{o}/w.csv", "--plot", "{o}/w.png", "--work",
+                                                   "{o}/w.png"], ["--plot", "--work"]),
+    ("output", "dem-spin-work-is-a-file", [*DEMS, "--out", "{o}/s.csv", "--work", "{blocker}"], ["--work", "blocker"]),
+]
+
 #: ids added for issue 18 (and 17.1)
 ISSUE_18 = {c[1] for c in CASES if c[0] in ("overwrite", "data", "fit", "case")}
 

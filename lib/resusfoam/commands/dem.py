@@ -27,7 +27,8 @@ _ALIASES = {"bead_diameter": "--bead-diameter", "grain_diameter": "--grain-diame
             "bead_spread": "--bead-spread", "width": "--width", "steps_per_contact": "--steps-per-contact",
             "gamma_start": "--gamma-start", "gamma_max": "--gamma-max", "ratio": "--ratio", "periods": "--periods",
             "settle_time": "--settle-time", "surface_tension": "--surface-tension", "hamaker": "--hamaker",
-            "material": "--material", "seed": "--seed", "np": "--np", "layers": "--layers"}
+            "material": "--material", "seed": "--seed", "np": "--np", "layers": "--layers",
+            "rolling_friction": "--rolling", "amplitudes": "--amplitudes"}
 
 #: quick and full protocol presets: (frequency ratio between steps, periods per step, runs (seeds) per amplitude)
 QUICK = (1.08, 3, 1)
@@ -35,44 +36,69 @@ FULL = (1.04, 6, 3)
 
 
 def auto_gamma_start(case_bond: Bond, grains: Grains, bead_diameter: float) -> float:
-    """First Gamma of the ladder: 1 without cohesion (nothing resting stably moves below it), else
-    1 + F_b / (2 m g) with F_b one contact's pull-off force: a grain held by >= 1 bridge cannot leave before the
-    net upward body force is a sizeable part of one bridge (a run in which a grain moves in the very first step
-    is reported as censored)."""
-    from ..dem.params import GRAVITY
+    """First Gamma of the ladder (:func:`resusfoam.dem.params.default_gamma_start`)."""
+    from ..dem.params import default_gamma_start
 
-    if not case_bond.cohesive:
-        return 1.0
-    fb = case_bond.pull_off_force(grains.diameter, bead_diameter)
-    return 1.0 + fb / (2.0 * grains.mass * GRAVITY)
+    return default_gamma_start(case_bond, grains, bead_diameter)
+
+
+def work_dirs(work: str | None, out: Path, outputs: dict[str, Path | None], bed_cache: str | None) -> Path:
+    """The work directory (``--work``, default OUT with the suffix .dem), checked before any run: it and
+    ``--bed-cache`` must be directories (or not exist yet), and no output (``--out``, ``--plot``) may be either."""
+    from ..outputs import check_output
+
+    wd = Path(check_output("--work", work if work else out.with_suffix(".dem"), directory=True))
+    cache = check_output("--bed-cache", bed_cache, directory=True) if bed_cache else None
+    for opt, path in outputs.items():
+        if path is None:
+            continue
+        for name, d in (("--work", wd), ("--bed-cache", cache)):
+            if d is not None and Path(path).resolve() == d.resolve():
+                raise InputError(opt, f"{path} is also the {name} directory; give them different paths")
+    return wd
+
+
+def _bed_spec(**kw: Any) -> BedSpec:
+    """BedSpec(**kw) with an error on its ``seed`` named ``--bed-seed`` (``--seed`` is the grains')."""
+    from ..dem.params import BedSpec
+
+    try:
+        return BedSpec(**kw)
+    except InputError as exc:
+        if exc.parameter == "seed":
+            raise InputError("--bed-seed", exc.message) from None
+        raise
 
 
 def _run(args: argparse.Namespace) -> int:
     from ..dem import protocol as proto
     from ..dem.beds import default_cache, get_bed
     from ..process.groups import children_cpu
-    from ..dem.params import BedSpec, Bond, ContactLaw, Grains, Numerics, VibrationCase, VibrationProtocol
+    from ..dem.params import (Bond, ContactLaw, Grains, Numerics, VibrationCase, VibrationProtocol, amplitude_label,
+                              check_amplitudes, default_gamma_max, default_gamma_start)
     from ..dem.run import require_liggghts
 
     out = csv_output("--out", args.out)
     plot = plot_output("--plot", args.plot)
-    amps = [require_positive("--amplitudes", a) for a in args.amplitudes]
-    if args.np < 1:
-        raise InputError("--np", f"must be an integer >= 1, got {args.np}")
+    amps = check_amplitudes([require_positive("--amplitudes", a) for a in args.amplitudes], "--amplitudes")
+    for opt, value in (("--np", args.np), ("--jobs", args.jobs), ("--runs", args.runs)):
+        if value is not None and value < 1:
+            raise InputError(opt, f"must be an integer >= 1, got {value}")
     ratio, periods, runs = QUICK if args.quick else FULL
-    ratio = args.ratio or ratio
-    periods = args.periods or periods
-    runs = args.runs or runs
+    # `is not None`, not `or`: --ratio 0 or --periods 0 is refused by the protocol's check, not replaced by the preset
+    ratio = args.ratio if args.ratio is not None else ratio
+    periods = args.periods if args.periods is not None else periods
+    runs = args.runs if args.runs is not None else runs
     spread = args.bead_spread if args.bead_spread is not None else (
         0.17 * args.bead_diameter if args.substrate == "multilayer" else 0.0)
-    bed_spec = BedSpec(kind=args.substrate, bead_diameter=args.bead_diameter, bead_spread=spread, width=args.width,
-                       layers=args.layers, coverage=args.coverage, seed=args.bed_seed, packing=args.packing)
+    bed_spec = _bed_spec(kind=args.substrate, bead_diameter=args.bead_diameter, bead_spread=spread, width=args.width,
+                         layers=args.layers, coverage=args.coverage, seed=args.bed_seed, packing=args.packing)
     grains = Grains(diameter=args.grain_diameter, material=args.material, count=args.grains)
     bed_spec.check_grain(grains.diameter, "--grain-diameter")
     bond = Bond(0.0, 0.0) if args.no_cohesion else Bond(args.surface_tension, args.hamaker)
     numerics = Numerics(steps_per_contact=args.steps_per_contact)
-    g0 = args.gamma_start if args.gamma_start is not None else auto_gamma_start(bond, grains, args.bead_diameter)
-    g_max = args.gamma_max if args.gamma_max is not None else max(400.0, 10.0 * g0)
+    g0 = args.gamma_start if args.gamma_start is not None else default_gamma_start(bond, grains, args.bead_diameter)
+    g_max = args.gamma_max if args.gamma_max is not None else default_gamma_max(g0)
     cases = []
     for a in amps:
         for r in range(runs):
@@ -81,8 +107,8 @@ def _run(args: argparse.Namespace) -> int:
                                        protocol=VibrationProtocol(amplitude=a, gamma_start=g0, gamma_max=g_max,
                                                                   ratio=ratio, periods=periods,
                                                                   settle_time=args.settle_time)))
+    work = work_dirs(args.work, out, {"--out": out, "--plot": plot}, args.bed_cache)
     require_liggghts()
-    work = Path(args.work) if args.work else out.with_suffix(".dem")
     work.mkdir(parents=True, exist_ok=True)
     t0, c0 = time.monotonic(), children_cpu()
     bed = get_bed(bed_spec, Path(args.bed_cache) if args.bed_cache else default_cache(), args.np)
@@ -97,7 +123,7 @@ def _run(args: argparse.Namespace) -> int:
     from ..process.groups import kill_all
 
     def one(case: VibrationCase) -> proto.RunResult:
-        d = work / f"A{case.protocol.amplitude * 1e3:g}mm-seed{case.seed}"
+        d = work / f"{amplitude_label(case.protocol.amplitude)}-seed{case.seed}"
         return proto.run_vibration(d, bed, case, args.np, log=lambda s: print(s, flush=True))
 
     pool = ThreadPoolExecutor(max_workers=min(jobs, len(cases)))

@@ -32,7 +32,8 @@ COLUMNS = ["r0", "omega_c", "lower", "upper", "grains", "moved", "omega_normal",
 
 def _run(args: argparse.Namespace) -> int:
     from ..dem.beds import get_bed
-    from ..dem.params import BedSpec, ContactLaw, Grains, Numerics
+    from ..dem.params import ContactLaw, Grains, Numerics
+    from .dem import _bed_spec, work_dirs
     from ..dem.run import require_liggghts
     from ..dem.spin import (LADDER_STEPS, SpinCase, SpinProtocol, critical_speeds, default_ladder, default_rolling,
                             model_speeds, run_spin)
@@ -50,8 +51,8 @@ def _run(args: argparse.Namespace) -> int:
         raise InputError("--fraction", f"must lie in (0, 4] grain radii, got {args.fraction}")
     spread = args.bead_spread if args.bead_spread is not None else (
         0.17 * args.bead_diameter if args.substrate == "multilayer" else 0.0)
-    bed_spec = BedSpec(kind=args.substrate, bead_diameter=args.bead_diameter, bead_spread=spread, width=args.width,
-                       layers=args.layers, coverage=args.coverage, seed=args.bed_seed)
+    bed_spec = _bed_spec(kind=args.substrate, bead_diameter=args.bead_diameter, bead_spread=spread, width=args.width,
+                         layers=args.layers, coverage=args.coverage, seed=args.bed_seed)
     r0 = list(args.r0)
     for r in r0:
         if not 0.0 < r <= 10.0:
@@ -77,8 +78,8 @@ def _run(args: argparse.Namespace) -> int:
     numerics = Numerics(steps_per_contact=args.steps_per_contact)
     cases = [SpinCase(bed=bed_spec, grains=grains, protocol=protocol, model=model, contact=contact,
                       cohesion=args.cohesion, numerics=numerics, seed=args.seed + r) for r in range(args.runs)]
+    work = work_dirs(args.work, out, {"--out": out, "--plot": plot}, args.bed_cache)
     require_liggghts()
-    work = Path(args.work) if args.work else out.with_suffix(".dem")
     work.mkdir(parents=True, exist_ok=True)
     t0, c0 = time.monotonic(), children_cpu()
     bed = get_bed(bed_spec, Path(args.bed_cache) if args.bed_cache else default_cache(), args.np)

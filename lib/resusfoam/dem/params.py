@@ -280,6 +280,38 @@ class VibrationProtocol:
         return [w0 * self.ratio**k for k in range(n)]
 
 
+def amplitude_label(amplitude: float) -> str:
+    """An amplitude (m) as it names a run's work directory: ``A1mm`` (6 significant digits, in mm)."""
+    return f"A{amplitude * 1e3:g}mm"
+
+
+def check_amplitudes(amplitudes: list[float], parameter: str = "amplitudes") -> list[float]:
+    """``amplitudes`` (m) as floats, refused (InputError naming ``parameter``) if empty or if two are the same to
+    the 6 digits that name their work directories (the runs would overwrite each other's files)."""
+    amps = [float(a) for a in amplitudes]
+    if not amps:
+        raise InputError(parameter, "needs at least one amplitude A (m)")
+    labels = [amplitude_label(a) for a in amps]
+    if len(set(labels)) < len(labels):
+        raise InputError(parameter, f"must be distinct (to 6 significant digits), got {amplitudes!r}")
+    return amps
+
+
+def default_gamma_start(bond: Bond, grains: Grains, bead_diameter: float) -> float:
+    """First Gamma of the ladder: 1 without cohesion (nothing resting stably moves below it), else
+    1 + F_b / (2 m g) with F_b one contact's pull-off force: a grain held by >= 1 bridge cannot leave before the
+    net upward body force is a sizeable part of one bridge (a run in which a grain moves in the very first step
+    is reported as censored)."""
+    if not bond.cohesive:
+        return 1.0
+    return 1.0 + bond.pull_off_force(grains.diameter, bead_diameter) / (2.0 * grains.mass * GRAVITY)
+
+
+def default_gamma_max(gamma_start: float) -> float:
+    """Highest Gamma of the ladder when not given: 400, or 10 x the first Gamma if larger."""
+    return max(400.0, 10.0 * gamma_start)
+
+
 @dataclass(frozen=True)
 class Numerics:
     """Time step and output of a LIGGGHTS run.

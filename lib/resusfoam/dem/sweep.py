@@ -138,7 +138,8 @@ def check_point(params: dict[str, Any]) -> dict[str, Any]:
     """Check one point as ``dem vibrate`` would before running anything (substrate, coverage against the packing
     limit, a grain smaller than the bed's pores, A > 0, the ladder, the bond and rolling resistance); returns the
     resolved settings. InputError names the point parameter."""
-    from .params import Bond, ContactLaw, Grains, Numerics, VibrationProtocol
+    from .params import (Bond, ContactLaw, Grains, Numerics, VibrationProtocol, check_amplitudes, default_gamma_max,
+                         default_gamma_start)
 
     try:
         s = resolve(params)
@@ -150,11 +151,16 @@ def check_point(params: dict[str, Any]) -> dict[str, Any]:
         bed.check_grain(grains.diameter, "size_ratio" if "size_ratio" in params else "grain_diameter")
         Numerics(steps_per_contact=s["steps_per_contact"])
         ContactLaw(rolling_friction=s["rolling"])
-        Bond(s["surface_tension"], s["hamaker"])
-        g0 = s["gamma_start"] or 1.0
+        bond = Bond(s["surface_tension"], s["hamaker"])
+        check_amplitudes(s["amplitudes"])
+        # the ladder `dem vibrate` will run (its defaults; None: not given), so that 0 is refused here, not there
+        g0 = s["gamma_start"] if s["gamma_start"] is not None else default_gamma_start(
+            Bond(0.0, 0.0) if s["no_cohesion"] else bond, grains, s["bead_diameter"])
         for a in s["amplitudes"]:
-            VibrationProtocol(amplitude=a, gamma_start=g0, gamma_max=s["gamma_max"] or max(400.0, 10.0 * g0),
-                              ratio=s["ratio"] or 1.08, periods=s["periods"] or 3, settle_time=s["settle_time"])
+            VibrationProtocol(amplitude=a, gamma_start=g0,
+                              gamma_max=s["gamma_max"] if s["gamma_max"] is not None else default_gamma_max(g0),
+                              ratio=s["ratio"] if s["ratio"] is not None else 1.08,
+                              periods=s["periods"] if s["periods"] is not None else 3, settle_time=s["settle_time"])
     except InputError as exc:
         raise InputError(_API.get(exc.parameter, exc.parameter), exc.message) from None
     return s

@@ -235,6 +235,9 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
     except InputError as exc:
         raise InputError("spec: base", str(exc)) from None
     directory, np_, j, ex, slurm_opts = _common(p, spec, out, jobs, executor)
+    if directory.resolve() == base or base in directory.resolve().parents:
+        raise InputError("out" if out else "spec: directory", f"{directory} is the base case {base} or inside it; the "
+                                                              "study's points and results need a folder outside it")
     ramp = dict(spec.get("ramp", {}))
     for k in ramp:
         if k not in RAMP_KEYS + ("patch",):
@@ -259,6 +262,8 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
         for combo in itertools.product(*(grid[k] for k in names)):
             points.append(dict(zip(names, combo)))
     elif "points" in spec:
+        if not isinstance(spec["points"], list) or not spec["points"]:
+            raise InputError("spec: points", f"must be a non-empty list of tables ([[points]]), got {spec['points']!r}")
         for i, pt in enumerate(spec["points"]):
             if not isinstance(pt, dict):
                 raise InputError(f"spec: points[{i}]", "must be a table")
@@ -284,12 +289,22 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
 
 def _common(p: Path, spec: dict[str, Any], out, jobs, executor) -> tuple[Path, int, int, str, dict[str, Any]]:
     """directory, np, jobs, executor and the [slurm] table of a spec (both kinds)."""
-    directory = Path(out) if out else p.parent / str(spec.get("directory", p.stem))
+    where = "out" if out else "spec: directory"
+    d = out if out else spec.get("directory", p.stem)
+    if not isinstance(d, (str, os.PathLike)) or not str(d).strip():
+        raise InputError(where, f"must be a non-empty folder name (relative to the spec), got {d!r}")
+    directory = Path(d) if out else p.parent / str(d)
+    # the study writes points/, results.csv, spec.json, omega.csv, ... into its directory: never the spec's folder
+    if directory.resolve() == p.parent.resolve():
+        raise InputError(where, f"{directory} is the folder of the spec itself; the study's outputs (points/, "
+                                f"results.csv, spec.json) need a folder of their own (default: {p.stem})")
+    if directory.exists() and not directory.is_dir():
+        raise InputError(where, f"{directory} exists and is not a directory")
     np_ = spec.get("np", 1)
     if not isinstance(np_, int) or isinstance(np_, bool) or np_ < 1:
         raise InputError("spec: np", f"must be an integer >= 1, got {np_!r}")
     j = jobs if jobs is not None else spec.get("jobs", max(1, (os.cpu_count() or 1) // np_))
-    if not isinstance(j, int) or j < 1:
+    if not isinstance(j, int) or isinstance(j, bool) or j < 1:
         raise InputError("jobs" if jobs is not None else "spec: jobs", f"must be an integer >= 1, got {j!r}")
     ex = executor if executor is not None else spec.get("executor", "local")
     if ex not in EXECUTORS:
@@ -330,8 +345,8 @@ def _load_dem(p: Path, spec: dict[str, Any], out, jobs, executor) -> Study:
             points.append(dict(zip(grid, combo)))
             origin.append({k: f"grid.{k}" for k in grid})
     elif "points" in spec:
-        if not isinstance(spec["points"], list):
-            raise InputError("spec: points", "must be a list of tables ([[points]])")
+        if not isinstance(spec["points"], list) or not spec["points"]:
+            raise InputError("spec: points", f"must be a non-empty list of tables ([[points]]), got {spec['points']!r}")
         for i, pt in enumerate(spec["points"]):
             if not isinstance(pt, dict):
                 raise InputError(f"spec: points[{i}]", "must be a table")
@@ -349,6 +364,11 @@ def _load_dem(p: Path, spec: dict[str, Any], out, jobs, executor) -> Study:
             entry = where.get(exc.parameter) or (f"dem.{exc.parameter}" if exc.parameter in fixed else
                                                  f"point {i} {exc.parameter}")
             raise InputError(f"spec: {entry}", f"point {i}: {exc.message}") from None
+    for i, pt in enumerate(points):  # the same run twice is a typo (the runs are deterministic), not a replicate
+        if pt in points[:i]:
+            where = "grid" if "grid" in spec else f"points[{i}]"
+            raise InputError(f"spec: {where}", f"point {i} repeats point {points.index(pt)} ({pt}); vary `seed` for "
+                                               "replicates")
     return Study(p, p.parent.resolve(), directory, np_, j, {}, dict(fixed), points, executor=ex, slurm=slurm_opts,
                  jobs_given=jobs is not None or "jobs" in spec, kind="dem")
 
@@ -718,6 +738,7 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
     _write_json(study.directory / "spec.json", {"spec": str(study.spec_path), "base": str(study.base),
                                                "points": study.points})
     states: dict[str, dict[str, Any]] = {}
+    settings: dict[str, Any] = {}
     book = _Book(study, slugs, states)
     todo = []
     res = StudyResult(study.directory, study.directory / "results.csv")
@@ -728,15 +749,20 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
             old = json.loads(pj.read_text()) if pj.is_file() else None
         except ValueError:
             old = None  # damaged: the point is redone
-        if old and old.get("status") == "done" and old.get("params") == pt:
+        settings[slug] = _settings(study, pt)
+        same = bool(old) and old.get("params") == pt and _same_settings(study, old, pdir, settings[slug])
+        if old and old.get("status") in ("done", "failed") and old.get("params") == pt and not same and progress:
+            print(f"study: point {slug}: the spec's other parameters ([dem], [ramp] or [set]) changed since it ran; "
+                  "it is redone", file=sys.stderr, flush=True)
+        if same and old.get("status") == "done":
             states[slug] = old
             res.skipped += 1
             continue
-        if old and old.get("status") == "failed" and old.get("params") == pt and not retry_failed:
+        if same and old.get("status") == "failed" and not retry_failed:
             states[slug] = old
             res.failed += 1
             continue
-        if old and old.get("status") == "running" and old.get("params") == pt and old.get("slurm_job"):
+        if same and old.get("status") == "running" and old.get("slurm_job"):
             got = _read_result(pdir, old["slurm_job"])  # its job finished after its study died: take the result
             if got is not None and (got["status"] == "done" or not retry_failed):
                 states[slug] = {**old, **got}
@@ -747,7 +773,7 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
                     res.failed += 1
                 continue
         pdir.mkdir(parents=True, exist_ok=True)
-        st = {"index": i, "params": pt, "status": "pending"}
+        st = {"index": i, "params": pt, "settings": settings[slug], "status": "pending"}
         if old and old.get("status") in ("running", "interrupted"):
             st["previous"] = old.get("status")
         states[slug] = st
@@ -764,7 +790,8 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
         lk.acquire()
         with book.lock:
             locks[slug] = lk
-        st = {"index": i, "params": pt, "status": "running", "started": time.time(), "pid": os.getpid(),
+        st = {"index": i, "params": pt, "settings": settings[slug], "status": "running", "started": time.time(),
+              "pid": os.getpid(),
               "executor": study.executor}
         book.record(slug, st, pdir)
 
@@ -831,6 +858,27 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
         print(f"study: {len(todo)} points in {res.wall_time:.0f} s wall, {res.point_time:.0f} s summed "
               f"(speed-up {res.speedup:.2f} with {workers} jobs, executor {study.executor})", file=sys.stderr)
     return res
+
+
+def _settings(study: Study, pt: dict[str, Any]) -> Any:
+    """What a point runs with beyond its own parameters, as point.json records it (JSON values): a DEM point's
+    resolved ``dem vibrate`` settings ([dem] table, the point, the defaults); a foam point's [ramp] and [set]."""
+    s = dem_sweep.check_point({**study.fixed, **pt}) if study.kind == "dem" else {"ramp": study.ramp, "set": study.fixed}
+    return json.loads(json.dumps(s, default=str))
+
+
+def _same_settings(study: Study, old: dict[str, Any], pdir: Path, settings: Any) -> bool:
+    """The recorded point ran with ``settings``: a done point whose [dem] (or [ramp], [set]) table was edited since
+    must not be reported as done. A point recorded before point.json kept its settings: a DEM point's dem.json
+    holds them; a foam point's are unknown and taken as the same."""
+    if "settings" in old:
+        return old["settings"] == settings
+    if study.kind == "dem":
+        try:
+            return json.loads((pdir / dem_sweep.PREPARED).read_text()).get("settings") == settings
+        except (OSError, ValueError, AttributeError):
+            return False
+    return True
 
 
 def _job_main(argv: list[str] | None = None) -> int:
