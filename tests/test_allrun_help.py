@@ -47,3 +47,38 @@ def test_study_example_allrun_hands_its_options_to_resusfoam_study(tmp_path: Pat
     assert done.stdout.split() == [str(script.parent), "study", "study.toml", "--executor", "slurm", "--jobs", "3"]
     bad = subprocess.run(["bash", str(script), "--jobs"], env=env, capture_output=True, text=True, timeout=30)
     assert bad.returncode == 2 and "--jobs needs a value" in bad.stderr
+
+
+ALLCLEANS = sorted(p for p in (ROOT / "cases").glob("*/Allclean"))
+
+
+@pytest.mark.parametrize("script", ALLCLEANS, ids=[p.parent.name for p in ALLCLEANS])
+def test_allclean_help_and_bad_option_delete_nothing(script: Path, tmp_path: Path) -> None:
+    """``Allclean --help`` used to ignore its argument and delete every result (output/, the plots, the logs): it
+    now prints what the script removes and exits 0, an unknown option exits 2, and in both cases every file is kept
+    (checked on a copy of the script beside the files it would remove)."""
+    case = tmp_path / script.parent.name
+    case.mkdir()
+    (case / "Allclean").write_text(script.read_text())
+    made = [case / "output" / "results.csv", case / "log.blockMesh", case / "fig7.png", case / "omega.png",
+            case / "run" / "keep", case / "resuspension.csv", case / "1" / "U"]
+    for f in made:
+        f.parent.mkdir(parents=True, exist_ok=True)
+        f.write_text("a result\n")
+    done = subprocess.run(["bash", "Allclean", "--help"], cwd=case, capture_output=True, text=True, timeout=30)
+    assert done.returncode == 0 and "Usage: ./Allclean" in done.stdout, done.stdout + done.stderr
+    assert script.read_text().splitlines()[1] in done.stdout          # the header says what it removes
+    bad = subprocess.run(["bash", str(case / "Allclean"), "--force"], cwd=tmp_path, capture_output=True, text=True,
+                         timeout=30)
+    assert bad.returncode == 2 and "unknown option --force" in bad.stderr, bad.stderr
+    assert all(f.is_file() for f in made)
+
+
+@pytest.mark.parametrize("case, option", [("vibratingBed", "--np"), ("vibratingBed", "--jobs"), ("spinningBed", "--np")])
+def test_dem_allrun_option_without_value(case: str, option: str, tmp_path: Path) -> None:
+    """``Allrun --np`` (no value) said "$2: unbound variable" with exit 1; now one line naming the option, exit 2,
+    before anything is made."""
+    script = ROOT / "cases" / case / "Allrun"
+    done = subprocess.run(["bash", str(script), option], cwd=tmp_path, capture_output=True, text=True, timeout=30,
+                          env={"PATH": "/usr/bin:/bin", "RESUSFOAM": "/bin/false"})
+    assert done.returncode == 2 and done.stderr.strip() == f"Allrun: {option} needs a value (see --help)", done.stderr
