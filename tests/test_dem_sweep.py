@@ -105,6 +105,18 @@ def test_fig89_spec_plans_both_figures():
     (lambda s: s.replace("grains = 4", "grains = 4.5"), "spec: dem.grains", "must be an integer"),
     (lambda s: s.replace('kind = "dem"', 'kind = "dem"\nbase = "../channelRANS"'), "spec: base", "not used by a DEM"),
     (lambda s: s.replace('kind = "dem"', 'kind = "lammps"'), "spec: kind", "must be one of foam, dem"),
+    # the hostile trial: values that passed the check and then failed every point, or were replaced by a preset
+    (lambda s: s.replace("gamma_start = 0.8", "gamma_start = 0.0"), "spec: dem.gamma_start", "must lie in (0"),
+    (lambda s: s.replace("ratio = 1.3", "ratio = 0.0"), "spec: dem.ratio", "must lie in (1, 3]"),
+    (lambda s: s.replace("no_cohesion = true\n", "").replace("gamma_start = 0.8\n", "").replace(
+        "gamma_max = 6.0", "gamma_max = 2.0"), "spec: dem.gamma_max", "must lie in [2.57"),  # 1 + F_b/(2 m g)
+    (lambda s: s.replace("amplitudes = [1e-3]", "amplitudes = [1e-3, 1e-3]"), "spec: dem.amplitudes", "distinct"),
+    (lambda s: s.replace("seed = [1, 2]", "seed = [1, 1]"), "spec: grid", "repeats point 0"),
+    (lambda s: s.replace("jobs = 2", "jobs = true"), "spec: jobs", "integer >= 1"),
+    (lambda s: s.replace('directory = "out"', 'directory = "."'), "spec: directory", "folder of the spec itself"),
+    (lambda s: s.replace('directory = "out"', "directory = 3"), "spec: directory", "non-empty folder name"),
+    (lambda s: s.replace("jobs = 2", "jobs = 2\npoints = []").replace("[grid]\nseed = [1, 2]\n", ""),
+     "spec: points", "non-empty list"),
 ])
 def test_bad_spec_one_line_naming_the_entry(tmp_path, edit, entry, words):
     spec = tmp_path / "s.toml"
@@ -117,6 +129,42 @@ def test_bad_spec_one_line_naming_the_entry(tmp_path, edit, entry, words):
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert p.returncode == 2 and len(lines) == 1 and entry in lines[0], p.stderr
     assert not (tmp_path / "out").exists()   # nothing written before the spec is right
+
+
+def test_done_point_is_redone_when_the_dem_table_changes(tmp_path, monkeypatch):
+    """A done point is kept only if it ran with the same settings. Editing [dem] (grains 4 -> 6) used to leave every
+    point "already done" with the grains-4 results; now every point is redone, and an unchanged spec keeps them. A
+    point recorded before point.json kept its settings is judged by its dem.json (what its command ran).
+    dem_sweep.run_point is replaced by a stub that records the grains each run was given (no LIGGGHTS)."""
+    from resusfoam.foam import study
+
+    ran: list[int] = []
+
+    def stub(pdir, on_spawn=None):
+        ran.append(json.loads((Path(pdir) / "dem.json").read_text())["settings"]["grains"])
+        return {"omega_c": "100"}, {}
+
+    monkeypatch.setattr(study.dem_sweep, "run_point", stub)
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY)
+    assert study.run_study(spec, progress=False).done == 2 and ran == [4, 4]
+    assert study.run_study(spec, progress=False).skipped == 2 and len(ran) == 2
+    spec.write_text(TINY.replace("grains = 4", "grains = 6"))
+    r = study.run_study(spec, progress=False)
+    assert (r.done, r.skipped) == (2, 0) and ran[2:] == [6, 6]
+
+    def forget_settings() -> None:  # point.json as written before it recorded the settings
+        for pj in (tmp_path / "out" / "points").glob("*/point.json"):
+            st = json.loads(pj.read_text())
+            st.pop("settings", None)
+            pj.write_text(json.dumps(st))
+
+    forget_settings()
+    assert study.run_study(spec, progress=False).skipped == 2 and len(ran) == 4     # dem.json: grains 6, the same
+    spec.write_text(TINY)
+    forget_settings()
+    r = study.run_study(spec, progress=False)
+    assert (r.done, r.skipped) == (2, 0) and ran[4:] == [4, 4]
 
 
 def test_slurm_job_of_a_dem_point(tmp_path, monkeypatch):

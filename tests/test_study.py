@@ -134,3 +134,43 @@ def test_mpi_launcher(monkeypatch):
     assert mpi_launcher(3) == ["mpirun", "-np", "3"]
     monkeypatch.setenv("RESUSFOAM_MPIRUN", "srun --mpi=pmix")
     assert mpi_launcher(2) == ["srun", "--mpi=pmix", "-n", "2"]
+
+
+def test_study_directory_never_the_spec_folder_nor_the_base_case(tmp_path):
+    """The study writes points/, results.csv and spec.json into its directory: the spec's own folder (a spec named
+    spec.json there was overwritten) and the base case (or a folder inside it) are refused, naming the entry."""
+    s = tmp_path / "s.toml"
+    s.write_text(SPEC.replace('directory = "out"', 'directory = "."'))
+    with pytest.raises(InputError, match="spec: directory: .* folder of the spec itself"):
+        load_spec(s)
+    s.write_text(SPEC)
+    with pytest.raises(InputError, match="out: .* folder of the spec itself"):
+        load_spec(s, out=tmp_path)
+    with pytest.raises(InputError, match="out: .* is the base case"):
+        load_spec(s, out=ROOT / "cases" / "channelRANS" / "study")
+    s.write_text(SPEC.replace('directory = "out"', 'directory = 3'))
+    with pytest.raises(InputError, match="spec: directory: must be a non-empty folder name"):
+        load_spec(s)
+
+
+def test_done_point_is_redone_when_ramp_or_set_changes(tmp_path, monkeypatch):
+    """A done point is kept only if it ran with the same [ramp] and [set] (they used to be ignored: an edited [set]
+    left every point "already done" with the old results). _evaluate (the solver run) is replaced by a stub; the
+    clone and the edits are real."""
+    from resusfoam.foam import study
+
+    ran: list[str] = []
+
+    def stub(case, np, on_spawn=None):
+        cp = (Path(case) / "constant" / "kinematicCloudProperties").read_text()
+        ran.append(next(ln.split()[1].rstrip(";") for ln in cp.splitlines() if ln.strip().startswith("nParcels")))
+        return {"u50_cfd": 1.0, "u50_kmc": 1.0}, {}
+
+    monkeypatch.setattr(study, "_evaluate", stub)
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC.replace("duration = [0.5, 1.5, 0.8]", "duration = [0.5]"))
+    assert study.run_study(spec, progress=False).done == 1 and ran == ["300"]
+    assert study.run_study(spec, progress=False).skipped == 1 and len(ran) == 1
+    spec.write_text(spec.read_text().replace("n_parcels = 300", "n_parcels = 200"))
+    r = study.run_study(spec, progress=False)
+    assert (r.done, r.skipped) == (1, 0) and ran == ["300", "200"]
