@@ -239,3 +239,40 @@ def test_fig89_script_plans_the_sweeps(tmp_path):
     assert all(f"--out {tmp_path}/points/" in ln and "--jobs 1 " in ln for ln in lines)
     assert sum("--packing lattice" in ln and "--amplitudes 0.001 0.002 0.004 " in ln for ln in lines) == 2
     assert all("--packing random" in ln for ln in lines if "--coverage 0.5 " in ln)
+
+
+def test_bed_cache_built_once_under_a_lock_and_rebuilt_when_damaged(tmp_path, monkeypatch):
+    """Two runs that need the same new bed at once (two `dem vibrate` on the default cache) used to build it side by
+    side (a multilayer pour's LIGGGHTS files have fixed names); now the second waits for the first and loads its
+    bed. A truncated cache file ended the run with "unexpected BadZipFile", exit 1; now it is built again, the same
+    bed (a function of its spec)."""
+    import threading
+    import time
+
+    from resusfoam.dem import beds
+
+    spec = BedSpec(kind="monolayer", bead_diameter=1e-3, coverage=0.4, width=6e-3)
+    built = []
+    real = beds.monolayer
+
+    def slow(s):
+        built.append(s)
+        time.sleep(0.3)
+        return real(s)
+
+    monkeypatch.setattr(beds, "monolayer", slow)
+    got = []
+    threads = [threading.Thread(target=lambda: got.append(beds.get_bed(spec, tmp_path, log=lambda s: None)))
+               for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(10)
+    assert len(built) == 1 and len(got) == 2 and np.array_equal(got[0].positions, got[1].positions)
+    path = tmp_path / beds.cache_name(spec)
+    good = path.read_bytes()
+    path.write_bytes(good[:100])
+    said = []
+    bed = beds.get_bed(spec, tmp_path, log=said.append)
+    assert len(built) == 2 and "unreadable" in said[0] and path.read_bytes() == good
+    assert np.array_equal(bed.positions, got[0].positions)

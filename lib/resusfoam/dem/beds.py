@@ -181,17 +181,34 @@ def cache_name(spec: BedSpec) -> str:
 
 
 def get_bed(spec: BedSpec, cache_dir: Path, np_ranks: int = 1, log=print) -> Bed:
-    """The bed of ``spec`` from ``cache_dir`` (built and saved there the first time)."""
+    """The bed of ``spec`` from ``cache_dir`` (built and saved there the first time).
+
+    Under a file lock ``.<name>.lock`` beside it: two runs (two ``dem vibrate`` commands, two study points) that
+    need the same new bed build it once (the pour's LIGGGHTS files have fixed names), the second waits and loads
+    it. A cache file that cannot be read (truncated, not a bed) is built again: a bed is a function of its spec."""
+    import fcntl
+    import zipfile
+    from contextlib import ExitStack
+
     cache_dir = Path(cache_dir)
     cache_dir.mkdir(parents=True, exist_ok=True)
     path = cache_dir / cache_name(spec)
-    if path.is_file():
-        return Bed.load(path)
-    bed = monolayer(spec) if spec.kind == "monolayer" else pour_multilayer(spec, cache_dir, np_ranks, log)
-    tmp = path.with_suffix(".tmp.npz")
-    bed.save(tmp)
-    tmp.replace(path)
-    return bed
+    with ExitStack() as stack:
+        try:
+            fh = stack.enter_context(open(cache_dir / f".{path.name}.lock", "w"))
+            fcntl.flock(fh, fcntl.LOCK_EX)
+        except OSError:
+            pass  # a read-only cache: no lock (nothing is written there unless the bed is missing)
+        if path.is_file():
+            try:
+                return Bed.load(path)
+            except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as exc:
+                log(f"bed cache {path} is unreadable ({type(exc).__name__}: {exc}); building it again")
+        bed = monolayer(spec) if spec.kind == "monolayer" else pour_multilayer(spec, cache_dir, np_ranks, log)
+        tmp = path.with_suffix(".tmp.npz")
+        bed.save(tmp)
+        tmp.replace(path)
+        return bed
 
 
 # --------------------------------------------------------------------------------------------- monolayer

@@ -36,7 +36,6 @@ series per amplitude).
 from __future__ import annotations
 
 import csv
-import fcntl
 import json
 import math
 import os
@@ -214,15 +213,11 @@ def _bed_spec(s: dict[str, Any]):
 
 
 def ensure_bed(s: dict[str, Any], beds: Path, np: int, log: Callable[[str], None]) -> None:
-    """Build the point's bed into the cache unless it is there, under a file lock: two points of one bed never
-    pour it at the same time (the pour's LIGGGHTS files have fixed names)."""
-    from .beds import cache_name, get_bed
+    """Build the point's bed into the cache unless it is there (:func:`resusfoam.dem.beds.get_bed`, under its file
+    lock: two points of one bed never pour it at the same time)."""
+    from .beds import get_bed
 
-    spec = _bed_spec(s)
-    beds.mkdir(parents=True, exist_ok=True)
-    with open(beds / f".{cache_name(spec)}.lock", "w") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)
-        get_bed(spec, beds, np, log=log)
+    get_bed(_bed_spec(s), beds, np, log=log)
 
 
 def run_point(pdir: Path, on_spawn=None) -> tuple[dict[str, Any], dict[str, float]]:
