@@ -10,6 +10,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -261,3 +262,79 @@ def test_tiny_dem_study_on_slurm_gives_the_local_results(tmp_path):
     finally:
         if "started" in r.stderr:
             subprocess.run(["bash", str(ROOT / "scripts" / "stop-slurm.sh")], check=True, timeout=120)
+
+
+def _working_in(d: Path) -> list[int]:
+    """Live processes whose working directory lies under ``d`` (LIGGGHTS, mpirun, the points' dem vibrate)."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            cwd = Path(os.readlink(f"/proc/{pid}/cwd"))
+            state = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            continue
+        if state != "Z" and (cwd == d or d in cwd.parents):
+            found.append(int(pid))
+    return found
+
+
+@pytest.mark.dem
+@LIGGGHTS
+def test_dem_study_interrupted_killed_and_resumed(tmp_path):
+    """A 3-point DEM study (point 0 short, points 1 and 2 longer, 2 at once): SIGTERM once point 0 is done stops
+    every LIGGGHTS (none left), records 1 and 2 'interrupted' and says how to resume (exit 143); a resumed run killed
+    with SIGKILL leaves no LIGGGHTS behind either (parent-death signal) and its points 'running'; the next run
+    redoes 1 and 2 only: point 0's omega.csv is the one first written, results.csv complete, no lock left."""
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY.replace("[grid]\nseed = [1, 2]\n", "[[points]]\nseed = 1\n[[points]]\nseed = 2\nperiods = 10\n"
+                                                        "[[points]]\nseed = 3\nperiods = 10\n"))
+    out = tmp_path / "out"
+
+    def states() -> list[str]:
+        return [json.loads(p.read_text())["status"] if p.is_file() else "" for p in
+                (out / "points" / s / "point.json" for s in ("000_seed-1", "001_seed-2_periods-10",
+                                                               "002_seed-3_periods-10"))]
+
+    def start() -> subprocess.Popen:
+        return subprocess.Popen(RESUSFOAM + ["study", str(spec)], env=ENV, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True, start_new_session=True)
+
+    def wait_for(pred, proc, timeout=120.0) -> None:
+        import time
+
+        t0 = time.monotonic()
+        while not pred():
+            assert proc.poll() is None, proc.stdout.read()
+            assert time.monotonic() - t0 < timeout, states()
+            time.sleep(0.1)
+
+    def gone(timeout=5.0) -> bool:
+        import time
+
+        t0 = time.monotonic()
+        while _working_in(tmp_path) and time.monotonic() - t0 < timeout:
+            time.sleep(0.1)
+        return not _working_in(tmp_path)
+
+    liggghts = lambda: any("liggghts" in open(f"/proc/{p}/cmdline").read() for p in _working_in(tmp_path))  # noqa: E731
+    p = start()
+    wait_for(lambda: states()[0] == "done" and "running" in states()[1:] and liggghts(), p)
+    p.send_signal(signal.SIGTERM)
+    text = p.communicate(timeout=30)[0]
+    assert p.returncode == 143 and "Traceback" not in text, text
+    assert "1 of 3 points done" in text and "run the same command again to resume" in text, text
+    assert gone(), _working_in(tmp_path)
+    assert states() == ["done", "interrupted", "interrupted"]
+    first = (out / "points" / "000_seed-1" / "omega.csv").stat().st_mtime_ns
+    p = start()
+    wait_for(lambda: states()[1:].count("running") == 2 and liggghts(), p)
+    p.kill()
+    p.communicate(timeout=30)
+    assert gone(), _working_in(tmp_path)                 # kill -9: the points' LIGGGHTS stop with it
+    assert states() == ["done", "running", "running"]
+    r = subprocess.run(RESUSFOAM + ["study", str(spec)], capture_output=True, text=True, env=ENV, timeout=300)
+    assert r.returncode == 0 and "2 done, 0 failed, 1 already done" in r.stdout, r.stdout + r.stderr
+    assert states() == ["done"] * 3 and not list(out.glob("points/*/lock.json"))
+    assert (out / "points" / "000_seed-1" / "omega.csv").stat().st_mtime_ns == first
+    rows = list(csv.DictReader((out / "results.csv").open()))
+    assert [x["status"] for x in rows] == ["done"] * 3 and all(float(x["omega_c"]) > 0 for x in rows)

@@ -846,6 +846,11 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
                     lk = locks.pop(slug, None)
                     if lk is not None:
                         lk.release()
+            done = sum(states[x].get("status") == "done" for x in slugs)
+        if progress:
+            print(f"study: {why}: {done} of {len(slugs)} points done, kept in {study.directory / 'results.csv'}; "
+                  "run the same command again to resume (finished points are not redone)", file=sys.stderr,
+                  flush=True)
         raise
     finally:
         pool.shutdown(wait=True)
