@@ -239,7 +239,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     v.add_argument("--grain-diameter", type=float, default=1e-3, metavar="M", help="grain diameter, m (default: %(default)s)")
     v.add_argument("--material", default="glass", metavar="NAME", help=f"grain material: {mats} (default: glass)")
     v.add_argument("--amplitudes", nargs="+", type=float, required=True, metavar="A",
-                   help="bed vibration amplitude(s) A, m (> 0), one omega_c each")
+                   help="bed vibration amplitude(s) A, m, in (0, 0.1], distinct; one omega_c each")
     v.add_argument("--coverage", type=float, default=0.5, metavar="THETA",
                    help="monolayer surface coverage theta: in (0, 0.547] with --packing random (the random "
                         "sequential placement limit), in (0, 0.85] with --packing lattice (default: %(default)s)")
@@ -247,7 +247,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                    help="monolayer placement: random sequential placement, or a triangular lattice at the "
                         "coverage's spacing with every bead jittered (the review's 66-82 %% coverages) "
                         "(default: %(default)s)")
-    v.add_argument("--grains", type=int, default=30, metavar="N", help="grains per run, no grain-grain contacts "
+    v.add_argument("--grains", type=int, default=30, metavar="N", help="grains per run, 1-2000, no grain-grain contacts "
                    "(default: %(default)s)")
     v.add_argument("--seed", type=int, default=1, metavar="S",
                    help="seed of the grain placement of the first run; run r uses S + r (default: %(default)s)")
@@ -257,7 +257,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                         f"{QUICK[2]} run per amplitude (default: full, {FULL[0]}, {FULL[1]} periods, {FULL[2]} runs)")
     v.add_argument("--runs", type=int, default=None, metavar="R", help="runs (seeds) per amplitude (overrides the preset)")
     v.add_argument("--ratio", type=float, default=None, metavar="R",
-                   help="frequency ratio between successive steps, > 1 (overrides the preset)")
+                   help="frequency ratio between successive steps, in (1, 3] (overrides the preset)")
     v.add_argument("--periods", type=int, default=None, metavar="N", help="periods per frequency step (overrides the preset)")
     v.add_argument("--gamma-start", type=float, default=None, metavar="G",
                    help="Gamma = A w^2/g of the first step (default: 1 without cohesion, 1 + F_b/(2 m g) with it)")
@@ -271,17 +271,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     v.add_argument("--rolling", type=float, default=0.2, metavar="MU_R",
                    help="rolling resistance coefficient (Table 2: 0.1-0.3; default: %(default)s)")
     v.add_argument("--steps-per-contact", type=float, default=10.0, metavar="N",
-                   help="time step dt = t_c/N, t_c = pi sqrt(m/kn) the grain-bead contact time (default: %(default)s)")
+                   help="time step dt = t_c/N, N in [10, 1000], t_c = pi sqrt(m/kn) the grain-bead contact time "
+                        "(default: %(default)s)")
     v.add_argument("--settle-time", type=float, default=0.08, metavar="S",
                    help="settling time of the grains before the vibration, s (default: %(default)s)")
     v.add_argument("--width", type=float, default=None, metavar="M",
-                   help="side of the periodic bed cell, m (default: 16 bead diameters)")
-    v.add_argument("--layers", type=int, default=3, metavar="N", help="multilayer thickness in bead layers (default: 3)")
+                   help="side of the periodic bed cell, m, 4-400 bead diameters and at least 2 grain diameters "
+                        "(default: 16 bead diameters)")
+    v.add_argument("--layers", type=int, default=3, metavar="N", help="multilayer thickness in bead layers, 1-10 (default: 3)")
     v.add_argument("--np", type=int, default=1, metavar="N", help="MPI ranks per LIGGGHTS run (mpirun -np N; default 1)")
     v.add_argument("--jobs", type=int, default=None, metavar="J",
-                   help="LIGGGHTS runs at once (default: CPUs / --np)")
+                   help="LIGGGHTS runs at once, >= 1 (default: CPUs / --np)")
     v.add_argument("--work", default=None, metavar="DIR",
-                   help="directory for the decks, dumps and logs (default: OUT with the suffix .dem)")
+                   help="directory for the decks, dumps and logs; one sub-directory A<mm>mm-seed<S> per run, its files "
+                        "replaced by a rerun (default: OUT with the suffix .dem)")
     v.add_argument("--bed-cache", default=None, metavar="DIR",
                    help="where beds are saved once and reused (default: $RESUSFOAM_DEM_CACHE or ~/.cache/resusfoam/dem)")
     v.add_argument("--out", required=True, metavar="OMEGA.csv", help="output CSV")
