@@ -450,13 +450,15 @@ def register(sub: argparse._SubParsersAction) -> None:
         "resusfoam.foam.study and cases/study-example/study.toml for the keys), or, with kind = \"dem\", as a "
         "`resusfoam dem vibrate` run (resusfoam.dem.sweep, cases/vibratingBed/fig89.toml; results: omega.csv, "
         "fig8.png, fig9.png). Points run in parallel up to "
-        "--jobs; finished points are never redone; an interrupted study resumes where it stopped; a failed "
+        "--jobs; finished points are never redone (unless their parameters, or the [dem]/[ramp]/[set] tables, "
+        "changed); an interrupted study resumes where it stopped; a failed "
         "point is recorded (status, error) and the others go on. Results: <study dir>/results.csv "
         "(u* at 10/50/90 % removal, CFD and 0D KMC, per point) and summary plots.")
     p.add_argument("spec", metavar="SPEC", help="study specification (.toml, or .yaml with PyYAML)")
     p.add_argument("--jobs", type=int, default=None,
                    help="points run at once (default: the spec's 'jobs', else cores // ranks per point)")
-    p.add_argument("--out", default=None, help="study directory (default: the spec's 'directory')")
+    p.add_argument("--out", default=None, help="study directory (default: the spec's 'directory', relative to the "
+                   "spec); never the spec's own folder nor the base case")
     p.add_argument("--retry-failed", action="store_true", help="run points recorded as failed again")
     p.add_argument("--executor", choices=("local", "slurm"), default=None,
                    help="where the points run: here, or one Slurm batch job per point with its MPI ranks "

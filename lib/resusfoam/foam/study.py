@@ -33,7 +33,8 @@ rho0), ``roughness_factor`` (f_r), ``frequency`` (k [Hz]), ``mechanism``, ``lift
 Each point lives in ``<directory>/points/<NNN>_<slug>/`` with ``point.json`` (parameters, status
 ``pending|running|done|failed|interrupted``, error, timings, results), written atomically, and, while it runs,
 ``lock.json`` (the study's pid and start time, and every solver process group it started). A finished point is
-never redone; a point found ``running`` or ``interrupted`` is cloned afresh and rerun, but only after its lock
+never redone while it and the spec's [ramp]/[set] (DEM: the resolved [dem] settings; point.json ``settings``) are
+unchanged; a point found ``running`` or ``interrupted`` is cloned afresh and rerun, but only after its lock
 shows that no earlier study still runs it and that no solver group of it is alive (those are stopped first);
 a failed point is recorded and the others go on (``--retry-failed`` reruns it).
 
