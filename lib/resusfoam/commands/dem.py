@@ -35,13 +35,6 @@ QUICK = (1.08, 3, 1)
 FULL = (1.04, 6, 3)
 
 
-def auto_gamma_start(case_bond: Bond, grains: Grains, bead_diameter: float) -> float:
-    """First Gamma of the ladder (:func:`resusfoam.dem.params.default_gamma_start`)."""
-    from ..dem.params import default_gamma_start
-
-    return default_gamma_start(case_bond, grains, bead_diameter)
-
-
 def work_dirs(work: str | None, out: Path, outputs: dict[str, Path | None], bed_cache: str | None) -> Path:
     """The work directory (``--work``, default OUT with the suffix .dem), checked before any run: it and
     ``--bed-cache`` must be directories (or not exist yet), and no output (``--out``, ``--plot``) may be either."""
