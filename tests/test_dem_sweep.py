@@ -146,6 +146,7 @@ def test_done_point_is_redone_when_the_dem_table_changes(tmp_path, monkeypatch):
         return {"omega_c": "100"}, {}
 
     monkeypatch.setattr(study.dem_sweep, "run_point", stub)
+    monkeypatch.setattr("resusfoam.dem.run.require_liggghts", lambda: "liggghts")   # none is started
     spec = tmp_path / "s.toml"
     spec.write_text(TINY)
     assert study.run_study(spec, progress=False).done == 2 and ran == [4, 4]
@@ -338,3 +339,31 @@ def test_dem_study_interrupted_killed_and_resumed(tmp_path):
     assert (out / "points" / "000_seed-1" / "omega.csv").stat().st_mtime_ns == first
     rows = list(csv.DictReader((out / "results.csv").open()))
     assert [x["status"] for x in rows] == ["done"] * 3 and all(float(x["omega_c"]) > 0 for x in rows)
+
+
+def test_failed_dem_point_error_is_the_command_s_own(tmp_path, monkeypatch):
+    """A point whose dem vibrate fails records the command's last log lines and the log's path as its error (the
+    error began with the whole command line, so results.csv's 300-character column showed only that); without
+    LIGGGHTS a local DEM study stops at once (exit 1, one line) instead of failing every point."""
+    from resusfoam.errors import RunFailure
+    from resusfoam.foam.study import run_study
+
+    pdir = tmp_path / "p"
+    pdir.mkdir()
+    sweep.prepare_point(pdir, {"amplitudes": [1e-3]}, 1, tmp_path / "beds")
+    data = json.loads((pdir / "dem.json").read_text())
+    data["command"] = [sys.executable, "-c", "import sys; print('step 1'); "
+                       "print('resusfoam dem: error: --x: boom', file=sys.stderr); sys.exit(2)"]
+    (pdir / "dem.json").write_text(json.dumps(data))
+    monkeypatch.setattr(sweep, "ensure_bed", lambda *a, **k: None)
+    with pytest.raises(RunFailure) as e:
+        sweep.run_point(pdir)
+    msg = str(e.value)
+    assert msg.startswith("dem vibrate failed: ") and "--x: boom" in msg and str(pdir / "log.dem") in msg, msg
+    assert sys.executable not in msg and len(msg) < 300
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY)
+    monkeypatch.setenv("RESUSFOAM_LIGGGHTS", str(tmp_path / "no-liggghts"))
+    with pytest.raises(RunFailure, match="liggghts not found"):
+        run_study(spec, progress=False)
+    assert not (tmp_path / "out").exists()

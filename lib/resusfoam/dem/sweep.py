@@ -225,7 +225,8 @@ def run_point(pdir: Path, on_spawn=None) -> tuple[dict[str, Any], dict[str, floa
     :func:`resusfoam.process.groups.run_step`); returns (results for results.csv, timings). A previous
     ``omega.csv`` of the point is removed first (a redone point never reports an earlier result)."""
     import resusfoam
-    from ..process.groups import run_step
+    from ..errors import RunError
+    from ..process.groups import run_step, tail
 
     pdir = Path(pdir).resolve()
     data = json.loads((pdir / PREPARED).read_text())
@@ -239,7 +240,12 @@ def run_point(pdir: Path, on_spawn=None) -> tuple[dict[str, Any], dict[str, floa
     env["PYTHONPATH"] = os.pathsep.join([lib] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     # run_step appends "-case DIR" (OpenFOAM's option): through `bash -c 'exec ...'` those words become $0 $1
     argv = ["bash", "-c", "exec " + shlex.join(data["command"])]
-    wall = run_step(argv, pdir, LOG, env=env, append=False, on_spawn=on_spawn)
+    try:
+        wall = run_step(argv, pdir, LOG, env=env, append=False, on_spawn=on_spawn)
+    except RunError as exc:  # its message starts with the whole command line: results.csv's error column (300
+        # characters) showed only that; the point's error is the command's last log lines
+        lines = [ln for ln in tail(pdir / LOG, 5).splitlines() if ln.strip()]
+        raise RunFailure(f"dem vibrate failed: {' | '.join(lines[-3:]) or exc} (log: {pdir / LOG})") from None
     rows = read_omega(pdir / OMEGA)
     if not rows:
         raise RunFailure(f"dem vibrate wrote no rows to {pdir / OMEGA} (see {pdir / LOG})")

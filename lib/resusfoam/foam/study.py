@@ -730,6 +730,10 @@ def run_study(spec: str | Path, *, jobs: int | None = None, retry_failed: bool =
     _STOP.clear()  # a previous interrupted call in this process must not stop this one
     groups.reset()
     study = load_spec(spec, out=out, jobs=jobs, executor=executor)
+    if study.kind == "dem" and study.executor == "local":  # not every point failing one by one on the same cause
+        from ..dem.run import require_liggghts
+
+        require_liggghts()
     pts_dir = study.directory / "points"
     slugs = [_slug(i, pt) for i, pt in enumerate(study.points)]
     # before anything is written: no other study may be running these points, no old solver may be alive
