@@ -10,6 +10,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -105,6 +106,18 @@ def test_fig89_spec_plans_both_figures():
     (lambda s: s.replace("grains = 4", "grains = 4.5"), "spec: dem.grains", "must be an integer"),
     (lambda s: s.replace('kind = "dem"', 'kind = "dem"\nbase = "../channelRANS"'), "spec: base", "not used by a DEM"),
     (lambda s: s.replace('kind = "dem"', 'kind = "lammps"'), "spec: kind", "must be one of foam, dem"),
+    # the hostile trial: values that passed the check and then failed every point, or were replaced by a preset
+    (lambda s: s.replace("gamma_start = 0.8", "gamma_start = 0.0"), "spec: dem.gamma_start", "must lie in (0"),
+    (lambda s: s.replace("ratio = 1.3", "ratio = 0.0"), "spec: dem.ratio", "must lie in (1, 3]"),
+    (lambda s: s.replace("no_cohesion = true\n", "").replace("gamma_start = 0.8\n", "").replace(
+        "gamma_max = 6.0", "gamma_max = 2.0"), "spec: dem.gamma_max", "must lie in [2.57"),  # 1 + F_b/(2 m g)
+    (lambda s: s.replace("amplitudes = [1e-3]", "amplitudes = [1e-3, 1e-3]"), "spec: dem.amplitudes", "distinct"),
+    (lambda s: s.replace("seed = [1, 2]", "seed = [1, 1]"), "spec: grid", "repeats point 0"),
+    (lambda s: s.replace("jobs = 2", "jobs = true"), "spec: jobs", "integer >= 1"),
+    (lambda s: s.replace('directory = "out"', 'directory = "."'), "spec: directory", "folder of the spec itself"),
+    (lambda s: s.replace('directory = "out"', "directory = 3"), "spec: directory", "non-empty folder name"),
+    (lambda s: s.replace("jobs = 2", "jobs = 2\npoints = []").replace("[grid]\nseed = [1, 2]\n", ""),
+     "spec: points", "non-empty list"),
 ])
 def test_bad_spec_one_line_naming_the_entry(tmp_path, edit, entry, words):
     spec = tmp_path / "s.toml"
@@ -117,6 +130,43 @@ def test_bad_spec_one_line_naming_the_entry(tmp_path, edit, entry, words):
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert p.returncode == 2 and len(lines) == 1 and entry in lines[0], p.stderr
     assert not (tmp_path / "out").exists()   # nothing written before the spec is right
+
+
+def test_done_point_is_redone_when_the_dem_table_changes(tmp_path, monkeypatch):
+    """A done point is kept only if it ran with the same settings. Editing [dem] (grains 4 -> 6) used to leave every
+    point "already done" with the grains-4 results; now every point is redone, and an unchanged spec keeps them. A
+    point recorded before point.json kept its settings is judged by its dem.json (what its command ran).
+    dem_sweep.run_point is replaced by a stub that records the grains each run was given (no LIGGGHTS)."""
+    from resusfoam.foam import study
+
+    ran: list[int] = []
+
+    def stub(pdir, on_spawn=None):
+        ran.append(json.loads((Path(pdir) / "dem.json").read_text())["settings"]["grains"])
+        return {"omega_c": "100"}, {}
+
+    monkeypatch.setattr(study.dem_sweep, "run_point", stub)
+    monkeypatch.setattr("resusfoam.dem.run.require_liggghts", lambda: "liggghts")   # none is started
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY)
+    assert study.run_study(spec, progress=False).done == 2 and ran == [4, 4]
+    assert study.run_study(spec, progress=False).skipped == 2 and len(ran) == 2
+    spec.write_text(TINY.replace("grains = 4", "grains = 6"))
+    r = study.run_study(spec, progress=False)
+    assert (r.done, r.skipped) == (2, 0) and ran[2:] == [6, 6]
+
+    def forget_settings() -> None:  # point.json as written before it recorded the settings
+        for pj in (tmp_path / "out" / "points").glob("*/point.json"):
+            st = json.loads(pj.read_text())
+            st.pop("settings", None)
+            pj.write_text(json.dumps(st))
+
+    forget_settings()
+    assert study.run_study(spec, progress=False).skipped == 2 and len(ran) == 4     # dem.json: grains 6, the same
+    spec.write_text(TINY)
+    forget_settings()
+    r = study.run_study(spec, progress=False)
+    assert (r.done, r.skipped) == (2, 0) and ran[4:] == [4, 4]
 
 
 def test_slurm_job_of_a_dem_point(tmp_path, monkeypatch):
@@ -213,3 +263,107 @@ def test_tiny_dem_study_on_slurm_gives_the_local_results(tmp_path):
     finally:
         if "started" in r.stderr:
             subprocess.run(["bash", str(ROOT / "scripts" / "stop-slurm.sh")], check=True, timeout=120)
+
+
+def _working_in(d: Path) -> list[int]:
+    """Live processes whose working directory lies under ``d`` (LIGGGHTS, mpirun, the points' dem vibrate)."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            cwd = Path(os.readlink(f"/proc/{pid}/cwd"))
+            state = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            continue
+        if state != "Z" and (cwd == d or d in cwd.parents):
+            found.append(int(pid))
+    return found
+
+
+@pytest.mark.dem
+@LIGGGHTS
+def test_dem_study_interrupted_killed_and_resumed(tmp_path):
+    """A 3-point DEM study (point 0 short, points 1 and 2 longer, 2 at once): SIGTERM once point 0 is done stops
+    every LIGGGHTS (none left), records 1 and 2 'interrupted' and says how to resume (exit 143); a resumed run killed
+    with SIGKILL leaves no LIGGGHTS behind either (parent-death signal) and its points 'running'; the next run
+    redoes 1 and 2 only: point 0's omega.csv is the one first written, results.csv complete, no lock left."""
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY.replace("[grid]\nseed = [1, 2]\n", "[[points]]\nseed = 1\n[[points]]\nseed = 2\nperiods = 10\n"
+                                                        "[[points]]\nseed = 3\nperiods = 10\n"))
+    out = tmp_path / "out"
+
+    def states() -> list[str]:
+        return [json.loads(p.read_text())["status"] if p.is_file() else "" for p in
+                (out / "points" / s / "point.json" for s in ("000_seed-1", "001_seed-2_periods-10",
+                                                               "002_seed-3_periods-10"))]
+
+    def start() -> subprocess.Popen:
+        return subprocess.Popen(RESUSFOAM + ["study", str(spec)], env=ENV, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True, start_new_session=True)
+
+    def wait_for(pred, proc, timeout=120.0) -> None:
+        import time
+
+        t0 = time.monotonic()
+        while not pred():
+            assert proc.poll() is None, proc.stdout.read()
+            assert time.monotonic() - t0 < timeout, states()
+            time.sleep(0.1)
+
+    def gone(timeout=5.0) -> bool:
+        import time
+
+        t0 = time.monotonic()
+        while _working_in(tmp_path) and time.monotonic() - t0 < timeout:
+            time.sleep(0.1)
+        return not _working_in(tmp_path)
+
+    liggghts = lambda: any("liggghts" in open(f"/proc/{p}/cmdline").read() for p in _working_in(tmp_path))  # noqa: E731
+    p = start()
+    wait_for(lambda: states()[0] == "done" and "running" in states()[1:] and liggghts(), p)
+    p.send_signal(signal.SIGTERM)
+    text = p.communicate(timeout=30)[0]
+    assert p.returncode == 143 and "Traceback" not in text, text
+    assert "1 of 3 points done" in text and "run the same command again to resume" in text, text
+    assert gone(), _working_in(tmp_path)
+    assert states() == ["done", "interrupted", "interrupted"]
+    first = (out / "points" / "000_seed-1" / "omega.csv").stat().st_mtime_ns
+    p = start()
+    wait_for(lambda: states()[1:].count("running") == 2 and liggghts(), p)
+    p.kill()
+    p.communicate(timeout=30)
+    assert gone(), _working_in(tmp_path)                 # kill -9: the points' LIGGGHTS stop with it
+    assert states() == ["done", "running", "running"]
+    r = subprocess.run(RESUSFOAM + ["study", str(spec)], capture_output=True, text=True, env=ENV, timeout=300)
+    assert r.returncode == 0 and "2 done, 0 failed, 1 already done" in r.stdout, r.stdout + r.stderr
+    assert states() == ["done"] * 3 and not list(out.glob("points/*/lock.json"))
+    assert (out / "points" / "000_seed-1" / "omega.csv").stat().st_mtime_ns == first
+    rows = list(csv.DictReader((out / "results.csv").open()))
+    assert [x["status"] for x in rows] == ["done"] * 3 and all(float(x["omega_c"]) > 0 for x in rows)
+
+
+def test_failed_dem_point_error_is_the_command_s_own(tmp_path, monkeypatch):
+    """A point whose dem vibrate fails records the command's last log lines and the log's path as its error (the
+    error began with the whole command line, so results.csv's 300-character column showed only that); without
+    LIGGGHTS a local DEM study stops at once (exit 1, one line) instead of failing every point."""
+    from resusfoam.errors import RunFailure
+    from resusfoam.foam.study import run_study
+
+    pdir = tmp_path / "p"
+    pdir.mkdir()
+    sweep.prepare_point(pdir, {"amplitudes": [1e-3]}, 1, tmp_path / "beds")
+    data = json.loads((pdir / "dem.json").read_text())
+    data["command"] = [sys.executable, "-c", "import sys; print('step 1'); "
+                       "print('resusfoam dem: error: --x: boom', file=sys.stderr); sys.exit(2)"]
+    (pdir / "dem.json").write_text(json.dumps(data))
+    monkeypatch.setattr(sweep, "ensure_bed", lambda *a, **k: None)
+    with pytest.raises(RunFailure) as e:
+        sweep.run_point(pdir)
+    msg = str(e.value)
+    assert msg.startswith("dem vibrate failed: ") and "--x: boom" in msg and str(pdir / "log.dem") in msg, msg
+    assert sys.executable not in msg and len(msg) < 300
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY)
+    monkeypatch.setenv("RESUSFOAM_LIGGGHTS", str(tmp_path / "no-liggghts"))
+    with pytest.raises(RunFailure, match="liggghts not found"):
+        run_study(spec, progress=False)
+    assert not (tmp_path / "out").exists()

@@ -27,52 +27,71 @@ _ALIASES = {"bead_diameter": "--bead-diameter", "grain_diameter": "--grain-diame
             "bead_spread": "--bead-spread", "width": "--width", "steps_per_contact": "--steps-per-contact",
             "gamma_start": "--gamma-start", "gamma_max": "--gamma-max", "ratio": "--ratio", "periods": "--periods",
             "settle_time": "--settle-time", "surface_tension": "--surface-tension", "hamaker": "--hamaker",
-            "material": "--material", "seed": "--seed", "np": "--np", "layers": "--layers"}
+            "material": "--material", "seed": "--seed", "np": "--np", "layers": "--layers",
+            "rolling_friction": "--rolling", "amplitudes": "--amplitudes"}
 
 #: quick and full protocol presets: (frequency ratio between steps, periods per step, runs (seeds) per amplitude)
 QUICK = (1.08, 3, 1)
 FULL = (1.04, 6, 3)
 
 
-def auto_gamma_start(case_bond: Bond, grains: Grains, bead_diameter: float) -> float:
-    """First Gamma of the ladder: 1 without cohesion (nothing resting stably moves below it), else
-    1 + F_b / (2 m g) with F_b one contact's pull-off force: a grain held by >= 1 bridge cannot leave before the
-    net upward body force is a sizeable part of one bridge (a run in which a grain moves in the very first step
-    is reported as censored)."""
-    from ..dem.params import GRAVITY
+def work_dirs(work: str | None, out: Path, outputs: dict[str, Path | None], bed_cache: str | None) -> Path:
+    """The work directory (``--work``, default OUT with the suffix .dem), checked before any run: it and
+    ``--bed-cache`` must be directories (or not exist yet), and no output (``--out``, ``--plot``) may be either."""
+    from ..outputs import check_output
 
-    if not case_bond.cohesive:
-        return 1.0
-    fb = case_bond.pull_off_force(grains.diameter, bead_diameter)
-    return 1.0 + fb / (2.0 * grains.mass * GRAVITY)
+    wd = Path(check_output("--work", work if work else out.with_suffix(".dem"), directory=True))
+    cache = check_output("--bed-cache", bed_cache, directory=True) if bed_cache else None
+    for opt, path in outputs.items():
+        if path is None:
+            continue
+        for name, d in (("--work", wd), ("--bed-cache", cache)):
+            if d is not None and Path(path).resolve() == d.resolve():
+                raise InputError(opt, f"{path} is also the {name} directory; give them different paths")
+    return wd
+
+
+def _bed_spec(**kw: Any) -> BedSpec:
+    """BedSpec(**kw) with an error on its ``seed`` named ``--bed-seed`` (``--seed`` is the grains')."""
+    from ..dem.params import BedSpec
+
+    try:
+        return BedSpec(**kw)
+    except InputError as exc:
+        if exc.parameter == "seed":
+            raise InputError("--bed-seed", exc.message) from None
+        raise
 
 
 def _run(args: argparse.Namespace) -> int:
     from ..dem import protocol as proto
     from ..dem.beds import default_cache, get_bed
     from ..process.groups import children_cpu
-    from ..dem.params import BedSpec, Bond, ContactLaw, Grains, Numerics, VibrationCase, VibrationProtocol
+    from ..dem.params import (Bond, ContactLaw, Grains, Numerics, VibrationCase, VibrationProtocol, amplitude_label,
+                              check_amplitudes, default_gamma_max, default_gamma_start)
     from ..dem.run import require_liggghts
 
     out = csv_output("--out", args.out)
     plot = plot_output("--plot", args.plot)
-    amps = [require_positive("--amplitudes", a) for a in args.amplitudes]
-    if args.np < 1:
-        raise InputError("--np", f"must be an integer >= 1, got {args.np}")
+    amps = check_amplitudes([require_positive("--amplitudes", a) for a in args.amplitudes], "--amplitudes")
+    for opt, value in (("--np", args.np), ("--jobs", args.jobs), ("--runs", args.runs)):
+        if value is not None and value < 1:
+            raise InputError(opt, f"must be an integer >= 1, got {value}")
     ratio, periods, runs = QUICK if args.quick else FULL
-    ratio = args.ratio or ratio
-    periods = args.periods or periods
-    runs = args.runs or runs
+    # `is not None`, not `or`: --ratio 0 or --periods 0 is refused by the protocol's check, not replaced by the preset
+    ratio = args.ratio if args.ratio is not None else ratio
+    periods = args.periods if args.periods is not None else periods
+    runs = args.runs if args.runs is not None else runs
     spread = args.bead_spread if args.bead_spread is not None else (
         0.17 * args.bead_diameter if args.substrate == "multilayer" else 0.0)
-    bed_spec = BedSpec(kind=args.substrate, bead_diameter=args.bead_diameter, bead_spread=spread, width=args.width,
-                       layers=args.layers, coverage=args.coverage, seed=args.bed_seed, packing=args.packing)
+    bed_spec = _bed_spec(kind=args.substrate, bead_diameter=args.bead_diameter, bead_spread=spread, width=args.width,
+                         layers=args.layers, coverage=args.coverage, seed=args.bed_seed, packing=args.packing)
     grains = Grains(diameter=args.grain_diameter, material=args.material, count=args.grains)
     bed_spec.check_grain(grains.diameter, "--grain-diameter")
     bond = Bond(0.0, 0.0) if args.no_cohesion else Bond(args.surface_tension, args.hamaker)
     numerics = Numerics(steps_per_contact=args.steps_per_contact)
-    g0 = args.gamma_start if args.gamma_start is not None else auto_gamma_start(bond, grains, args.bead_diameter)
-    g_max = args.gamma_max if args.gamma_max is not None else max(400.0, 10.0 * g0)
+    g0 = args.gamma_start if args.gamma_start is not None else default_gamma_start(bond, grains, args.bead_diameter)
+    g_max = args.gamma_max if args.gamma_max is not None else default_gamma_max(g0)
     cases = []
     for a in amps:
         for r in range(runs):
@@ -81,8 +100,8 @@ def _run(args: argparse.Namespace) -> int:
                                        protocol=VibrationProtocol(amplitude=a, gamma_start=g0, gamma_max=g_max,
                                                                   ratio=ratio, periods=periods,
                                                                   settle_time=args.settle_time)))
+    work = work_dirs(args.work, out, {"--out": out, "--plot": plot}, args.bed_cache)
     require_liggghts()
-    work = Path(args.work) if args.work else out.with_suffix(".dem")
     work.mkdir(parents=True, exist_ok=True)
     t0, c0 = time.monotonic(), children_cpu()
     bed = get_bed(bed_spec, Path(args.bed_cache) if args.bed_cache else default_cache(), args.np)
@@ -97,7 +116,7 @@ def _run(args: argparse.Namespace) -> int:
     from ..process.groups import kill_all
 
     def one(case: VibrationCase) -> proto.RunResult:
-        d = work / f"A{case.protocol.amplitude * 1e3:g}mm-seed{case.seed}"
+        d = work / f"{amplitude_label(case.protocol.amplitude)}-seed{case.seed}"
         return proto.run_vibration(d, bed, case, args.np, log=lambda s: print(s, flush=True))
 
     pool = ThreadPoolExecutor(max_workers=min(jobs, len(cases)))
@@ -213,7 +232,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     v.add_argument("--grain-diameter", type=float, default=1e-3, metavar="M", help="grain diameter, m (default: %(default)s)")
     v.add_argument("--material", default="glass", metavar="NAME", help=f"grain material: {mats} (default: glass)")
     v.add_argument("--amplitudes", nargs="+", type=float, required=True, metavar="A",
-                   help="bed vibration amplitude(s) A, m (> 0), one omega_c each")
+                   help="bed vibration amplitude(s) A, m, in (0, 0.1], distinct; one omega_c each")
     v.add_argument("--coverage", type=float, default=0.5, metavar="THETA",
                    help="monolayer surface coverage theta: in (0, 0.547] with --packing random (the random "
                         "sequential placement limit), in (0, 0.85] with --packing lattice (default: %(default)s)")
@@ -221,7 +240,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                    help="monolayer placement: random sequential placement, or a triangular lattice at the "
                         "coverage's spacing with every bead jittered (the review's 66-82 %% coverages) "
                         "(default: %(default)s)")
-    v.add_argument("--grains", type=int, default=30, metavar="N", help="grains per run, no grain-grain contacts "
+    v.add_argument("--grains", type=int, default=30, metavar="N", help="grains per run, 1-2000, no grain-grain contacts "
                    "(default: %(default)s)")
     v.add_argument("--seed", type=int, default=1, metavar="S",
                    help="seed of the grain placement of the first run; run r uses S + r (default: %(default)s)")
@@ -231,7 +250,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                         f"{QUICK[2]} run per amplitude (default: full, {FULL[0]}, {FULL[1]} periods, {FULL[2]} runs)")
     v.add_argument("--runs", type=int, default=None, metavar="R", help="runs (seeds) per amplitude (overrides the preset)")
     v.add_argument("--ratio", type=float, default=None, metavar="R",
-                   help="frequency ratio between successive steps, > 1 (overrides the preset)")
+                   help="frequency ratio between successive steps, in (1, 3] (overrides the preset)")
     v.add_argument("--periods", type=int, default=None, metavar="N", help="periods per frequency step (overrides the preset)")
     v.add_argument("--gamma-start", type=float, default=None, metavar="G",
                    help="Gamma = A w^2/g of the first step (default: 1 without cohesion, 1 + F_b/(2 m g) with it)")
@@ -245,17 +264,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     v.add_argument("--rolling", type=float, default=0.2, metavar="MU_R",
                    help="rolling resistance coefficient (Table 2: 0.1-0.3; default: %(default)s)")
     v.add_argument("--steps-per-contact", type=float, default=10.0, metavar="N",
-                   help="time step dt = t_c/N, t_c = pi sqrt(m/kn) the grain-bead contact time (default: %(default)s)")
+                   help="time step dt = t_c/N, N in [10, 1000], t_c = pi sqrt(m/kn) the grain-bead contact time "
+                        "(default: %(default)s)")
     v.add_argument("--settle-time", type=float, default=0.08, metavar="S",
                    help="settling time of the grains before the vibration, s (default: %(default)s)")
     v.add_argument("--width", type=float, default=None, metavar="M",
-                   help="side of the periodic bed cell, m (default: 16 bead diameters)")
-    v.add_argument("--layers", type=int, default=3, metavar="N", help="multilayer thickness in bead layers (default: 3)")
+                   help="side of the periodic bed cell, m, 4-400 bead diameters and at least 2 grain diameters "
+                        "(default: 16 bead diameters)")
+    v.add_argument("--layers", type=int, default=3, metavar="N", help="multilayer thickness in bead layers, 1-10 (default: 3)")
     v.add_argument("--np", type=int, default=1, metavar="N", help="MPI ranks per LIGGGHTS run (mpirun -np N; default 1)")
     v.add_argument("--jobs", type=int, default=None, metavar="J",
-                   help="LIGGGHTS runs at once (default: CPUs / --np)")
+                   help="LIGGGHTS runs at once, >= 1 (default: CPUs / --np)")
     v.add_argument("--work", default=None, metavar="DIR",
-                   help="directory for the decks, dumps and logs (default: OUT with the suffix .dem)")
+                   help="directory for the decks, dumps and logs; one sub-directory A<mm>mm-seed<S> per run, its files "
+                        "replaced by a rerun (default: OUT with the suffix .dem)")
     v.add_argument("--bed-cache", default=None, metavar="DIR",
                    help="where beds are saved once and reused (default: $RESUSFOAM_DEM_CACHE or ~/.cache/resusfoam/dem)")
     v.add_argument("--out", required=True, metavar="OMEGA.csv", help="output CSV")

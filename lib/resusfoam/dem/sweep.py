@@ -36,7 +36,6 @@ series per amplitude).
 from __future__ import annotations
 
 import csv
-import fcntl
 import json
 import math
 import os
@@ -138,7 +137,8 @@ def check_point(params: dict[str, Any]) -> dict[str, Any]:
     """Check one point as ``dem vibrate`` would before running anything (substrate, coverage against the packing
     limit, a grain smaller than the bed's pores, A > 0, the ladder, the bond and rolling resistance); returns the
     resolved settings. InputError names the point parameter."""
-    from .params import Bond, ContactLaw, Grains, Numerics, VibrationProtocol
+    from .params import (Bond, ContactLaw, Grains, Numerics, VibrationProtocol, check_amplitudes, default_gamma_max,
+                         default_gamma_start)
 
     try:
         s = resolve(params)
@@ -150,11 +150,16 @@ def check_point(params: dict[str, Any]) -> dict[str, Any]:
         bed.check_grain(grains.diameter, "size_ratio" if "size_ratio" in params else "grain_diameter")
         Numerics(steps_per_contact=s["steps_per_contact"])
         ContactLaw(rolling_friction=s["rolling"])
-        Bond(s["surface_tension"], s["hamaker"])
-        g0 = s["gamma_start"] or 1.0
+        bond = Bond(s["surface_tension"], s["hamaker"])
+        check_amplitudes(s["amplitudes"])
+        # the ladder `dem vibrate` will run (its defaults; None: not given), so that 0 is refused here, not there
+        g0 = s["gamma_start"] if s["gamma_start"] is not None else default_gamma_start(
+            Bond(0.0, 0.0) if s["no_cohesion"] else bond, grains, s["bead_diameter"])
         for a in s["amplitudes"]:
-            VibrationProtocol(amplitude=a, gamma_start=g0, gamma_max=s["gamma_max"] or max(400.0, 10.0 * g0),
-                              ratio=s["ratio"] or 1.08, periods=s["periods"] or 3, settle_time=s["settle_time"])
+            VibrationProtocol(amplitude=a, gamma_start=g0,
+                              gamma_max=s["gamma_max"] if s["gamma_max"] is not None else default_gamma_max(g0),
+                              ratio=s["ratio"] if s["ratio"] is not None else 1.08,
+                              periods=s["periods"] if s["periods"] is not None else 3, settle_time=s["settle_time"])
     except InputError as exc:
         raise InputError(_API.get(exc.parameter, exc.parameter), exc.message) from None
     return s
@@ -208,15 +213,11 @@ def _bed_spec(s: dict[str, Any]):
 
 
 def ensure_bed(s: dict[str, Any], beds: Path, np: int, log: Callable[[str], None]) -> None:
-    """Build the point's bed into the cache unless it is there, under a file lock: two points of one bed never
-    pour it at the same time (the pour's LIGGGHTS files have fixed names)."""
-    from .beds import cache_name, get_bed
+    """Build the point's bed into the cache unless it is there (:func:`resusfoam.dem.beds.get_bed`, under its file
+    lock: two points of one bed never pour it at the same time)."""
+    from .beds import get_bed
 
-    spec = _bed_spec(s)
-    beds.mkdir(parents=True, exist_ok=True)
-    with open(beds / f".{cache_name(spec)}.lock", "w") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)
-        get_bed(spec, beds, np, log=log)
+    get_bed(_bed_spec(s), beds, np, log=log)
 
 
 def run_point(pdir: Path, on_spawn=None) -> tuple[dict[str, Any], dict[str, float]]:
@@ -224,7 +225,8 @@ def run_point(pdir: Path, on_spawn=None) -> tuple[dict[str, Any], dict[str, floa
     :func:`resusfoam.process.groups.run_step`); returns (results for results.csv, timings). A previous
     ``omega.csv`` of the point is removed first (a redone point never reports an earlier result)."""
     import resusfoam
-    from ..process.groups import run_step
+    from ..errors import RunError
+    from ..process.groups import run_step, tail
 
     pdir = Path(pdir).resolve()
     data = json.loads((pdir / PREPARED).read_text())
@@ -238,7 +240,12 @@ def run_point(pdir: Path, on_spawn=None) -> tuple[dict[str, Any], dict[str, floa
     env["PYTHONPATH"] = os.pathsep.join([lib] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     # run_step appends "-case DIR" (OpenFOAM's option): through `bash -c 'exec ...'` those words become $0 $1
     argv = ["bash", "-c", "exec " + shlex.join(data["command"])]
-    wall = run_step(argv, pdir, LOG, env=env, append=False, on_spawn=on_spawn)
+    try:
+        wall = run_step(argv, pdir, LOG, env=env, append=False, on_spawn=on_spawn)
+    except RunError as exc:  # its message starts with the whole command line: results.csv's error column (300
+        # characters) showed only that; the point's error is the command's last log lines
+        lines = [ln for ln in tail(pdir / LOG, 5).splitlines() if ln.strip()]
+        raise RunFailure(f"dem vibrate failed: {' | '.join(lines[-3:]) or exc} (log: {pdir / LOG})") from None
     rows = read_omega(pdir / OMEGA)
     if not rows:
         raise RunFailure(f"dem vibrate wrote no rows to {pdir / OMEGA} (see {pdir / LOG})")
