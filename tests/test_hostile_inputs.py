@@ -166,6 +166,17 @@ def test_existing_output_is_replaced_atomically(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["k.csv"]
 
 
+def test_atomic_output_gets_the_mode_of_a_plain_file(tmp_path):
+    """mkstemp creates 0600; an output written through atomic_write must be readable as any file the user writes
+    (0666 minus the umask: 0644 under the usual 022), e.g. by colleagues on a cluster."""
+    import stat
+
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x")
+    out = outputs.atomic_write("--out", tmp_path / "o.csv", lambda p: p.write_text("a,b\n"))
+    assert stat.S_IMODE(os.stat(out).st_mode) == stat.S_IMODE(os.stat(plain).st_mode)
+
+
 def test_atomic_write_failure_keeps_old_file_and_leaves_no_temporary(tmp_path):
     out = tmp_path / "r.csv"
     out.write_text("old\n")

@@ -57,6 +57,16 @@ def plot_output(option: str, path: str | os.PathLike[str] | None) -> Path | None
     return check_output(option, path, PLOT_SUFFIXES)
 
 
+def _read_umask() -> int:
+    """The process's umask (read once, at import: setting it and putting it back is not thread-safe)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _read_umask()
+
+
 def atomic_write(option: str, path: str | os.PathLike[str], write: Callable[[Path], Any]) -> Path:
     """``write(tmp)`` to a temporary file next to ``path`` (same extension), then rename it onto ``path``.
 
@@ -71,6 +81,7 @@ def atomic_write(option: str, path: str | os.PathLike[str], write: Callable[[Pat
         os.close(fd)
         tmp = Path(name)
         write(tmp)
+        os.chmod(tmp, 0o666 & ~_UMASK)   # mkstemp makes 0600; an output gets the mode of a plain open()
         os.replace(tmp, p)
         tmp = None
     except OSError as exc:
