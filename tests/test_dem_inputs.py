@@ -276,3 +276,36 @@ def test_bed_cache_built_once_under_a_lock_and_rebuilt_when_damaged(tmp_path, mo
     bed = beds.get_bed(spec, tmp_path, log=said.append)
     assert len(built) == 2 and "unreadable" in said[0] and path.read_bytes() == good
     assert np.array_equal(bed.positions, got[0].positions)
+
+
+def test_a_changed_pour_is_a_new_bed_cache(monkeypatch):
+    """A multilayer bed is cached under a name holding its pour's fingerprint (the LIGGGHTS deck and the start
+    arrays): found this session, a cache poured by an older deck (atom_modify/boundary/processors lines since
+    changed) was reused under the same name while a fresh clone pours a different bed (879 of 880 beads moved,
+    median 22 um)."""
+    from resusfoam.dem import beds
+
+    spec = BedSpec()
+    name = beds.cache_name(spec)
+    assert name == beds.cache_name(BedSpec()) and name.startswith("bed-multilayer-")
+    assert beds.cache_name(replace(spec, seed=2)) != name
+    setup = beds.pour_setup(spec)
+    assert len(setup.diameters) == len(setup.positions) == 880
+    assert "processors * * 1" in render(setup.deck)
+    # the same spec poured with another deck (here a stiffer pour contact) or other start positions: another name
+    monkeypatch.setattr(beds, "POUR_KN", beds.POUR_KN * 2)
+    assert beds.cache_name(spec) != name
+    monkeypatch.undo()
+    assert beds.cache_name(spec) == name
+    real = beds.pour_setup
+
+    def shifted(s):
+        out = real(s)
+        out.positions[0, 0] += 1e-9
+        return out
+
+    monkeypatch.setattr(beds, "pour_setup", shifted)
+    assert beds.cache_name(spec) != name
+    # monolayers are built in Python (random sequential placement): their name does not depend on the pour
+    mono = BedSpec(kind="monolayer", bead_diameter=1e-3, coverage=0.5)
+    assert beds.cache_name(mono) == beds.cache_name(replace(mono))

@@ -172,11 +172,16 @@ class Bed:
 
 
 def cache_name(spec: BedSpec) -> str:
-    """File name of the cached bed built from ``spec``."""
+    """File name of the cached bed built from ``spec``: a hash of the spec, :data:`BED_VERSION` and, for a
+    multilayer, the fingerprint of its pour (:meth:`PourSetup.fingerprint`: the LIGGGHTS deck and the start
+    arrays), so that a bed poured by an older deck is never taken for today's."""
     fields = asdict(spec)
     if fields.get("packing") == "random":   # the default: the names of the beds cached before it existed hold
         del fields["packing"]
-    key = json.dumps({**fields, "version": BED_VERSION}, sort_keys=True)
+    extra = {}
+    if spec.kind == "multilayer":   # a changed pour (deck, start positions) is a new bed, never an old cache's
+        extra = {"pour": pour_setup(spec).fingerprint()}
+    key = json.dumps({**fields, "version": BED_VERSION, **extra}, sort_keys=True)
     return f"bed-{spec.kind}-{hashlib.sha1(key.encode()).hexdigest()[:12]}.npz"
 
 
@@ -278,10 +283,28 @@ def lattice_monolayer(spec: BedSpec) -> Bed:
 POUR_KN = 1e4
 
 
-def pour_multilayer(spec: BedSpec, workdir: Path, np_ranks: int = 1, log=print) -> Bed:
-    """Pour the beads of ``spec`` under gravity onto a plate in LIGGGHTS, settle them and return the frozen bed."""
-    from .run import run_deck
+@dataclass
+class PourSetup:
+    """Everything a multilayer pour starts from, a pure function of its spec: the box (m), the beads' diameters
+    and start positions (m), the LIGGGHTS deck (:func:`pour_setup`)."""
 
+    box: tuple[float, ...]
+    diameters: np.ndarray
+    positions: np.ndarray
+    deck: Deck
+
+    def fingerprint(self) -> str:
+        """SHA-1 of the deck text and the start arrays: a cached bed is only reused by the same pour."""
+        h = hashlib.sha1(render(self.deck).encode())
+        h.update(np.ascontiguousarray(self.diameters, dtype=float).tobytes())
+        h.update(np.ascontiguousarray(self.positions, dtype=float).tobytes())
+        h.update(json.dumps(list(self.box)).encode())
+        return h.hexdigest()
+
+
+def pour_setup(spec: BedSpec) -> PourSetup:
+    """The start of the pour of ``spec``: beads on a jittered grid above the plate (seeded), the pour's contact law
+    (stiffer than Table 2's, dt = t_c/20 of the smallest pair), the pour and settle phases."""
     rng = np.random.default_rng(spec.seed)
     w, dm, sd = spec.cell, spec.bead_diameter, spec.bead_spread
     n = int(round(1.146 * spec.layers * (w / dm) ** 2))
@@ -305,21 +328,31 @@ def pour_multilayer(spec: BedSpec, workdir: Path, np_ranks: int = 1, log=print) 
     fall = math.sqrt(2 * zhi / 9.81)
     steps = steps_for(fall + 0.01, dt)
     steps_settle = steps_for(0.015, dt)
+    deck = Deck(box=box, data_file="beds.data", timestep=dt, contact=pour, integrate="all", exclude=(),
+                plate=0.0, viscous=GLASS.mass(dm) / 0.03, neighbor_skin=1e-4,
+                phases=[Phase(steps, label="pour"),
+                        Phase(steps_settle, label="settle (strong drag)",
+                              pre=f"unfix drag\nfix drag all viscous {GLASS.mass(dm) / 0.002:.10g}")],
+                final_file="final.dump", thermo_every=max(1, steps // 10))
+    return PourSetup(box, diam, pos, deck)
+
+
+def pour_multilayer(spec: BedSpec, workdir: Path, np_ranks: int = 1, log=print) -> Bed:
+    """Pour the beads of ``spec`` under gravity onto a plate in LIGGGHTS, settle them and return the frozen bed."""
+    from .run import run_deck
+
+    setup = pour_setup(spec)
+    box, diam, pos, deck = setup.box, setup.diameters, setup.positions, setup.deck
+    n, w, dm, sd = len(diam), spec.cell, spec.bead_diameter, spec.bead_spread
+    steps, steps_settle, dt = deck.phases[0].steps, deck.phases[1].steps, deck.timestep
     t = Path(workdir) / cache_name(spec).replace(".npz", "")
     t.mkdir(parents=True, exist_ok=True)
-    if True:
-        write_data(t / "beds.data", box, np.full(n, BED_TYPE), diam, np.full(n, GLASS.density), pos)
-        deck = Deck(box=box, data_file="beds.data", timestep=dt, contact=pour, integrate="all", exclude=(),
-                    plate=0.0, viscous=GLASS.mass(dm) / 0.03, neighbor_skin=1e-4,
-                    phases=[Phase(steps, label="pour"),
-                            Phase(steps_settle, label="settle (strong drag)",
-                                  pre=f"unfix drag\nfix drag all viscous {GLASS.mass(dm) / 0.002:.10g}")],
-                    final_file="final.dump", thermo_every=max(1, steps // 10))
-        (t / "in.pour").write_text(render(deck))
-        log(f"pouring a {spec.kind} bed: {n} beads of {dm * 1e6:.0f} +- {sd * 1e6:.0f} um, {w * 1e3:.2f} mm cell, "
-            f"{steps + steps_settle} steps of {dt:.3g} s in LIGGGHTS")
-        run_deck(t / "in.pour", t, "pour", np_ranks)
-        fr = read_last(t / "final.dump")
+    write_data(t / "beds.data", box, np.full(n, BED_TYPE), diam, np.full(n, GLASS.density), pos)
+    (t / "in.pour").write_text(render(deck))
+    log(f"pouring a {spec.kind} bed: {n} beads of {dm * 1e6:.0f} +- {sd * 1e6:.0f} um, {w * 1e3:.2f} mm cell, "
+        f"{steps + steps_settle} steps of {dt:.3g} s in LIGGGHTS")
+    run_deck(t / "in.pour", t, "pour", np_ranks)
+    fr = read_last(t / "final.dump")
     speed = np.sqrt(fr["vx"] ** 2 + fr["vy"] ** 2 + fr["vz"] ** 2)
     if len(fr["x"]) != n:
         raise RunFailure(f"bed pour lost beads ({len(fr['x'])} of {n} left)")
