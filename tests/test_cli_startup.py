@@ -102,6 +102,8 @@ def test_help_texts_show_no_doubled_percent():
     for q in parsers:
         text = q.format_help()
         assert "%%" not in text, f"{q.prog} --help shows '%%'"
+        # an option without a default says so in its own words, not "(default: None)"
+        assert "(default: None)" not in " ".join(text.split()), f"{q.prog} --help shows '(default: None)'"
 
 
 def test_light_defaults_equal_the_models():

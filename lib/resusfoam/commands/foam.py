@@ -309,8 +309,18 @@ def _wallstats(args: argparse.Namespace) -> int:
     return 0
 
 
+class _DefaultsFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Shows an option's default after its help, except a None default (an option whose help already says
+    what happens without it: "(default: None)" told the reader nothing)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        if action.default is None:
+            return action.help or ""
+        return super()._get_help_string(action)
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    fmt = argparse.ArgumentDefaultsHelpFormatter
+    fmt = _DefaultsFormatter
     p = add_command(
         sub, "collect",
         description="Read postProcessing/lagrangian/<cloud>/<model>/<startTime>/<patch>.dat written by "
