@@ -145,6 +145,7 @@ def test_bad_inputs_cli(tmp_path, extra, option, words):
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1, p.stderr
     assert lines[0].startswith(f"resusfoam: {option}") or option in lines[0], lines[0]
+    assert lines[0].startswith("resusfoam dem vibrate: error: "), lines[0]   # the command's full name
     assert words in lines[0]
     assert not (tmp_path / "o.csv").exists()
 

@@ -44,7 +44,9 @@ def dispatch(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None)
                             help="show Python tracebacks (also RESUSFOAM_DEBUG=1)")
     args = parser.parse_args(argv)
     debug = bool(getattr(args, "debug", False)) or os.environ.get("RESUSFOAM_DEBUG", "") not in ("", "0")
-    name = f"resusfoam {getattr(args, 'command', '') or ''}".strip()
+    # the command's full name in messages: "resusfoam dem vibrate", not "resusfoam dem"
+    words = [getattr(args, k, None) for k in ("command", "dem_command")]
+    name = " ".join(["resusfoam", *(w for w in words if isinstance(w, str) and w)])
 
     def fail(code: int, msg: str) -> int:
         print(f"{name}: error: {msg}", file=sys.stderr, flush=True)
