@@ -82,3 +82,45 @@ def test_dem_allrun_option_without_value(case: str, option: str, tmp_path: Path)
     done = subprocess.run(["bash", str(script), option], cwd=tmp_path, capture_output=True, text=True, timeout=30,
                           env={"PATH": "/usr/bin:/bin", "RESUSFOAM": "/bin/false"})
     assert done.returncode == 2 and done.stderr.strip() == f"Allrun: {option} needs a value (see --help)", done.stderr
+
+
+@pytest.mark.parametrize("case, full, quick", [
+    ("spinningBed", ["output/omega-full.csv", "output/omega-dry.csv", "output/omega-bond.csv"], "output/omega.csv"),
+    ("vibratingBed", ["output/fig7-full.csv"], "output/fig7.csv"),
+])
+def test_dem_full_mode_keeps_finished_steps_and_quick_mode_writes_its_own_files(case: str, full: list[str],
+                                                                                quick: str, tmp_path: Path) -> None:
+    """The DEM cases' full mode: a rerun (e.g. after an interrupted Figs. 8/9 study) keeps each step whose CSV
+    exists instead of running it again, and the quick mode never writes over the full mode's results (both wrote
+    output/fig7.csv / omega.csv before). A stand-in ``resusfoam`` logs its arguments and writes its --out file."""
+    d = tmp_path / case
+    d.mkdir()
+    (d / "Allrun").write_text((ROOT / "cases" / case / "Allrun").read_text())
+    calls = tmp_path / "calls.log"
+    fake = tmp_path / "resusfoam"
+    fake.write_text('#!/usr/bin/env bash\necho "$@" >> "$CALLS"\n'
+                    'while [ $# -gt 0 ]; do [ "$1" = --out ] && { mkdir -p "$(dirname "$2")"; echo "x,y" > "$2"; }; '
+                    'shift; done\nexit 0\n')
+    fake.chmod(0o755)
+    env = {"PATH": "/usr/bin:/bin", "RESUSFOAM": str(fake), "CALLS": str(calls)}
+
+    def run(*opts: str) -> tuple[str, list[str]]:
+        calls.write_text("")
+        done = subprocess.run(["bash", "Allrun", *opts], cwd=d, env=env, capture_output=True, text=True, timeout=30)
+        assert done.returncode == 0, done.stderr
+        return done.stdout, [ln for ln in calls.read_text().splitlines() if ln]
+
+    out, made = run()
+    steps = [c for c in made if c.startswith("dem ")]
+    assert len(steps) == len(full) and all((d / f).is_file() for f in full)
+    assert all(f"--out {f}" in c for f, c in zip(full, steps))
+    out, made = run()
+    assert [c for c in made if c.startswith("dem ")] == []           # every finished step kept
+    assert out.count("exists") == len(full)
+    (d / full[-1]).unlink()                                          # the last step removed: only it runs again
+    out, made = run()
+    assert [c.split("--out ")[1].split()[0] for c in made if c.startswith("dem ")] == [full[-1]]
+    before = {f: (d / f).read_text() for f in full}
+    out, made = run("--quick")
+    assert len(made) == 1 and f"--out {quick}" in made[0] and (d / quick).is_file()
+    assert {f: (d / f).read_text() for f in full} == before
