@@ -12,6 +12,7 @@ from .. import defaults
 from ..errors import InputError, require_positive
 from ..outputs import csv_output, plot_output, write_rows_csv
 from .args import flag_aliases
+from .dem_common import bed_spec_option as _bed_spec, work_dirs
 from .table import add_command
 
 if TYPE_CHECKING:
@@ -33,34 +34,6 @@ _ALIASES = {"bead_diameter": "--bead-diameter", "grain_diameter": "--grain-diame
 #: quick and full protocol presets: (frequency ratio between steps, periods per step, runs (seeds) per amplitude)
 QUICK = (1.08, 3, 1)
 FULL = (1.04, 6, 3)
-
-
-def work_dirs(work: str | None, out: Path, outputs: dict[str, Path | None], bed_cache: str | None) -> Path:
-    """The work directory (``--work``, default OUT with the suffix .dem), checked before any run: it and
-    ``--bed-cache`` must be directories (or not exist yet), and no output (``--out``, ``--plot``) may be either."""
-    from ..outputs import check_output
-
-    wd = Path(check_output("--work", work if work else out.with_suffix(".dem"), directory=True))
-    cache = check_output("--bed-cache", bed_cache, directory=True) if bed_cache else None
-    for opt, path in outputs.items():
-        if path is None:
-            continue
-        for name, d in (("--work", wd), ("--bed-cache", cache)):
-            if d is not None and Path(path).resolve() == d.resolve():
-                raise InputError(opt, f"{path} is also the {name} directory; give them different paths")
-    return wd
-
-
-def _bed_spec(**kw: Any) -> BedSpec:
-    """BedSpec(**kw) with an error on its ``seed`` named ``--bed-seed`` (``--seed`` is the grains')."""
-    from ..dem.params import BedSpec
-
-    try:
-        return BedSpec(**kw)
-    except InputError as exc:
-        if exc.parameter == "seed":
-            raise InputError("--bed-seed", exc.message) from None
-        raise
 
 
 def _run(args: argparse.Namespace) -> int:

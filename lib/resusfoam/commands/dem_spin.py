@@ -33,7 +33,7 @@ COLUMNS = ["r0", "omega_c", "lower", "upper", "grains", "moved", "omega_normal",
 def _run(args: argparse.Namespace) -> int:
     from ..dem.beds import get_bed
     from ..dem.params import ContactLaw, Grains, Numerics
-    from .dem import _bed_spec, work_dirs
+    from .dem_common import bed_spec_option as _bed_spec, work_dirs
     from ..dem.run import require_liggghts
     from ..dem.spin import (LADDER_STEPS, SpinCase, SpinProtocol, critical_speeds, default_ladder, default_rolling,
                             model_speeds, run_spin)
