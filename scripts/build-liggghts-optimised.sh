@@ -14,7 +14,7 @@
 #     export RESUSFOAM_LIGGGHTS=$PWD/.cache/liggghts-opt/bin/liggghts
 # Nothing else changes: the same decks, the same physics (scripts/bench_dem.py --liggghts compares both binaries
 # on the same point, results and CPU time). Optional: the tests and the tutorial use Debian's binary.
-# Needs the deb-src entry that scripts/install-openfoam.sh adds, cmake, mpicxx. About 10 min on 2 cores.
+# Needs the deb-src entry that scripts/install-openfoam.sh adds, cmake, mpicxx. 3 min 42 s on 2 cores here (download to binary).
 # Options: --jobs N (parallel compile jobs, default: number of cores), --force (rebuild from scratch).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
