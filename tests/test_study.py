@@ -39,6 +39,12 @@ def test_spec_errors_name_the_entry(tmp_path):
         load_spec(s)
     s.write_text(SPEC)
     assert len(load_spec(s).points) == 3
+    # [grid] written as a list (grid = [...]) instead of a table: one error naming it, as for a DEM study (the
+    # foam and DEM studies share one grid/points reader; the foam side used to fail on it with a TypeError)
+    import re
+    s.write_text("grid = [1, 2]\n" + re.sub(r"\[grid\]\n.*\n", "", SPEC, count=1))
+    with pytest.raises(InputError, match="spec: grid.*table of lists"):
+        load_spec(s)
 
 
 @pytest.mark.foam

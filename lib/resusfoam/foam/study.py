@@ -75,7 +75,7 @@ import tomllib
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from ..errors import InputError, RunFailure
 from ..input_files import read_text
@@ -248,32 +248,7 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
     for k in fixed:
         _check_param(k, f"spec: set.{k}")
         _check_value(k, fixed[k], f"spec: set.{k}")
-    if "grid" in spec and "points" in spec:
-        raise InputError("spec: grid", "give either [grid] or [[points]], not both")
-    points: list[dict[str, Any]] = []
-    if "grid" in spec:
-        grid = spec["grid"]
-        names = list(grid)
-        for k in names:
-            _check_param(k, f"spec: grid.{k}")
-            if not isinstance(grid[k], list) or not grid[k]:
-                raise InputError(f"spec: grid.{k}", "must be a non-empty list")
-            for jv, v in enumerate(grid[k]):
-                _check_value(k, v, f"spec: grid.{k}[{jv}]")
-        for combo in itertools.product(*(grid[k] for k in names)):
-            points.append(dict(zip(names, combo)))
-    elif "points" in spec:
-        if not isinstance(spec["points"], list) or not spec["points"]:
-            raise InputError("spec: points", f"must be a non-empty list of tables ([[points]]), got {spec['points']!r}")
-        for i, pt in enumerate(spec["points"]):
-            if not isinstance(pt, dict):
-                raise InputError(f"spec: points[{i}]", "must be a table")
-            for k in pt:
-                _check_param(k, f"spec: points[{i}].{k}")
-                _check_value(k, pt[k], f"spec: points[{i}].{k}")
-            points.append(dict(pt))
-    else:
-        points = [{}]
+    points, _ = _swept_points(spec, _check_param, _check_value)
     for i, pt in enumerate(points):
         merged = {**ramp, **{k: v for k, v in pt.items() if k in RAMP_KEYS}}
         for k in ("start", "end", "duration"):
@@ -286,6 +261,44 @@ def load_spec(path: str | Path, out: str | Path | None = None, jobs: int | None 
                 raise InputError(f"spec: point {i} material", str(exc)) from None
     return Study(p, base, directory, np_, j, ramp, fixed, points, executor=ex, slurm=slurm_opts,
                  jobs_given=jobs is not None or "jobs" in spec)
+
+
+def _swept_points(spec: dict[str, Any], check_name: Callable[[str, str], Any],
+                  check_value: Callable[[str, Any, str], Any]) -> tuple[list[dict[str, Any]], list[dict[str, str]]]:
+    """The points of a spec's [grid] (every combination) or [[points]] (one each), or one empty point, with the
+    spec entry each value came from (``grid.k`` or ``points[i].k``); every name and value checked by the study
+    kind's ``check_name(name, entry)`` / ``check_value(name, value, entry)``."""
+    if "grid" in spec and "points" in spec:
+        raise InputError("spec: grid", "give either [grid] or [[points]], not both")
+    points: list[dict[str, Any]] = []
+    origin: list[dict[str, str]] = []
+    if "grid" in spec:
+        grid = spec["grid"]
+        if not isinstance(grid, dict):
+            raise InputError("spec: grid", f"must be a table of lists, got {grid!r}")
+        for k, vals in grid.items():
+            check_name(k, f"spec: grid.{k}")
+            if not isinstance(vals, list) or not vals:
+                raise InputError(f"spec: grid.{k}", "must be a non-empty list")
+            for jv, v in enumerate(vals):
+                check_value(k, v, f"spec: grid.{k}[{jv}]")
+        for combo in itertools.product(*grid.values()):
+            points.append(dict(zip(grid, combo)))
+            origin.append({k: f"grid.{k}" for k in grid})
+    elif "points" in spec:
+        if not isinstance(spec["points"], list) or not spec["points"]:
+            raise InputError("spec: points", f"must be a non-empty list of tables ([[points]]), got {spec['points']!r}")
+        for i, pt in enumerate(spec["points"]):
+            if not isinstance(pt, dict):
+                raise InputError(f"spec: points[{i}]", "must be a table")
+            for k, v in pt.items():
+                check_name(k, f"spec: points[{i}].{k}")
+                check_value(k, v, f"spec: points[{i}].{k}")
+            points.append(dict(pt))
+            origin.append({k: f"points[{i}].{k}" for k in pt})
+    else:
+        points, origin = [{}], [{}]
+    return points, origin
 
 
 def _common(p: Path, spec: dict[str, Any], out, jobs, executor) -> tuple[Path, int, int, str, dict[str, Any]]:
@@ -328,36 +341,7 @@ def _load_dem(p: Path, spec: dict[str, Any], out, jobs, executor) -> Study:
     for k, v in fixed.items():
         dem_sweep.check_name(k, f"spec: dem.{k}")
         dem_sweep.check_value(k, v, f"spec: dem.{k}")
-    if "grid" in spec and "points" in spec:
-        raise InputError("spec: grid", "give either [grid] or [[points]], not both")
-    points: list[dict[str, Any]] = []
-    origin: list[dict[str, str]] = []
-    if "grid" in spec:
-        grid = spec["grid"]
-        if not isinstance(grid, dict):
-            raise InputError("spec: grid", f"must be a table of lists, got {grid!r}")
-        for k, vals in grid.items():
-            dem_sweep.check_name(k, f"spec: grid.{k}")
-            if not isinstance(vals, list) or not vals:
-                raise InputError(f"spec: grid.{k}", "must be a non-empty list")
-            for jv, v in enumerate(vals):
-                dem_sweep.check_value(k, v, f"spec: grid.{k}[{jv}]")
-        for combo in itertools.product(*grid.values()):
-            points.append(dict(zip(grid, combo)))
-            origin.append({k: f"grid.{k}" for k in grid})
-    elif "points" in spec:
-        if not isinstance(spec["points"], list) or not spec["points"]:
-            raise InputError("spec: points", f"must be a non-empty list of tables ([[points]]), got {spec['points']!r}")
-        for i, pt in enumerate(spec["points"]):
-            if not isinstance(pt, dict):
-                raise InputError(f"spec: points[{i}]", "must be a table")
-            for k, v in pt.items():
-                dem_sweep.check_name(k, f"spec: points[{i}].{k}")
-                dem_sweep.check_value(k, v, f"spec: points[{i}].{k}")
-            points.append(dict(pt))
-            origin.append({k: f"points[{i}].{k}" for k in pt})
-    else:
-        points, origin = [{}], [{}]
+    points, origin = _swept_points(spec, dem_sweep.check_name, dem_sweep.check_value)
     for i, (pt, where) in enumerate(zip(points, origin)):
         try:
             dem_sweep.check_point({**fixed, **pt})
